@@ -147,7 +147,7 @@ pub unsafe fn instantiate<M: Model>(
         match M::instantiate(&ctx) {
             Ok(model) => {
                 let inst = Instance::new(ctx, cb.logger, cb.componentEnvironment, logging_on != 0, model);
-                inst.log(Status::Ok, "logEvents", &format!("instantiated {} (GUID {})", M::info().model_identifier, inst.guid));
+                inst.log_at(Status::Ok, model_description::LOG_EVENTS, &format!("instantiated {} (GUID {})", M::info().model_identifier, inst.guid));
                 Box::into_raw(Box::new(inst)) as sys::fmi2Component
             }
             Err(e) => refuse(format!("fmi2Instantiate: {e}")),
@@ -169,7 +169,7 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
             eprintln!("{}: fmi2FreeInstance: not a live instance (already freed?)", M::info().model_identifier);
             return;
         }
-        (*inst).log(Status::Ok, "logCalls", "fmi2FreeInstance");
+        (*inst).log_at(Status::Ok, model_description::LOG_CALLS, "fmi2FreeInstance");
         (*inst).mark_freed();
         drop(Box::from_raw(inst));
     }));
@@ -448,9 +448,9 @@ pub unsafe fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64, _no_prior
 
 pub unsafe fn get_status<M: Model>(c: sys::fmi2Component, kind: sys::fmi2StatusKind, fn_name: &str) -> sys::fmi2Status {
     with_instance::<M>(c, Call::GetStatus, fn_name, |inst| {
-        inst.log(
+        inst.log_at(
             Status::Discard,
-            "logStatusWarning",
+            model_description::LOG_STATUS_WARNING,
             &format!("{fn_name}: status kind {kind} is not available: fmi2DoStep is synchronous here"),
         );
         Status::Discard

@@ -2,7 +2,7 @@
 //! and FMU states. Everything here is safe Rust; `ffi` does the pointer work around it.
 
 use crate::model::{InstantiateContext, Log, Model, StepStatus};
-use crate::model_description::{self, LOG_CATEGORIES};
+use crate::model_description::{self, LOG_CALLS, LOG_CATEGORIES, LOG_STATUS_ERROR, LOG_STATUS_FATAL};
 use crate::state_machine::{Call, State};
 use crate::vars::{Causality, Declarations, VarType, Values};
 use fmi_sys::fmi2 as sys;
@@ -77,6 +77,39 @@ impl Snapshot {
     }
 }
 
+/// What the hot get/set paths need of one variable, indexed by value reference (a compact copy
+/// of the variable table: type, slot, the states in which it may be set, declared range).
+#[derive(Clone, Copy, Debug)]
+struct Access {
+    var_type: VarType,
+    /// Bits of the states (`State::bit`) in which the variable may be set.
+    settable_in: u8,
+    slot: u32,
+    /// The finite values allowed: the declared min/max, or ∓f64::MAX when absent, so that
+    /// `lo ≤ x ≤ hi` is also the finiteness check (±∞ and NaN fail it).
+    lo: f64,
+    hi: f64,
+}
+
+impl Access {
+    fn table(decl: &Declarations) -> Vec<Access> {
+        decl.vars
+            .iter()
+            .map(|v| Access {
+                var_type: v.var_type,
+                settable_in: match v.causality {
+                    Causality::Parameter => State::Instantiated.bit() | State::InitializationMode.bit(),
+                    Causality::Input => u8::MAX,
+                    Causality::Output | Causality::Local => 0,
+                },
+                slot: v.slot as u32,
+                lo: v.min.map_or(f64::MIN, |m| m.max(f64::MIN)),
+                hi: v.max.map_or(f64::MAX, |m| m.min(f64::MAX)),
+            })
+            .collect()
+    }
+}
+
 pub struct Instance<M: Model> {
     /// First field, checked before every use of the pointer.
     pub magic: u64,
@@ -88,6 +121,8 @@ pub struct Instance<M: Model> {
     pub state: State,
     pub guid: String,
     pub decl: Declarations,
+    /// `decl` in the form the get/set fast paths read (same checks, no messages).
+    access: Vec<Access>,
     pub vars: M::Vars,
     pub values: Values,
     pub model: M,
@@ -114,6 +149,7 @@ impl<M: Model> Instance<M> {
         let vars = M::declare(&mut decl);
         let guid = model_description::guid(&M::info(), &decl);
         let values = decl.initial_values();
+        let access = Access::table(&decl);
         let c_name = CString::new(ctx.instance_name.replace('\0', "?")).unwrap_or_default();
         let mut inst = Instance {
             magic: INSTANCE_MAGIC,
@@ -125,6 +161,7 @@ impl<M: Model> Instance<M> {
             state: State::Instantiated,
             guid,
             decl,
+            access,
             vars,
             values,
             model,
@@ -161,9 +198,18 @@ impl<M: Model> Instance<M> {
         log_raw(self.logger, self.environment, &self.c_name, status, category, msg);
     }
 
+    /// [`Instance::log`] for the category of index `k` in `LOG_CATEGORIES` (no lookup by name).
+    #[inline]
+    pub fn log_at(&self, status: Status, k: usize, msg: &str) {
+        if self.log_enabled[k] {
+            log_raw(self.logger, self.environment, &self.c_name, status, LOG_CATEGORIES[k].0, msg);
+        }
+    }
+
     /// Logs an error, moves to the error state, answers `Error`.
+    #[cold]
     pub fn fail(&mut self, msg: &str) -> Status {
-        self.log(Status::Error, "logStatusError", msg);
+        self.log_at(Status::Error, LOG_STATUS_ERROR, msg);
         if self.state != State::Fatal {
             self.state = State::Error;
         }
@@ -171,36 +217,47 @@ impl<M: Model> Instance<M> {
     }
 
     /// Logs a fatal error, moves to the fatal state.
+    #[cold]
     pub fn fatal(&mut self, msg: &str) -> Status {
-        self.log(Status::Fatal, "logStatusFatal", msg);
+        self.log_at(Status::Fatal, LOG_STATUS_FATAL, msg);
         self.state = State::Fatal;
         Status::Fatal
     }
 
     /// The state-machine check of one call.
+    #[inline]
     pub fn check_call(&mut self, call: Call, fn_name: &str) -> Result<(), Status> {
-        self.log(Status::Ok, "logCalls", fn_name);
+        self.log_at(Status::Ok, LOG_CALLS, fn_name);
         if call.is_allowed(self.state) {
             return Ok(());
         }
+        self.refuse_call(call, fn_name)
+    }
+
+    #[cold]
+    fn refuse_call(&mut self, call: Call, fn_name: &str) -> Result<(), Status> {
         let msg = format!(
             "{fn_name}: illegal call sequence: called in state {}, allowed only in {}",
             self.state.name(),
             call.allowed_states()
         );
         if self.state == State::Fatal {
-            self.log(Status::Fatal, "logStatusFatal", &msg);
+            self.log_at(Status::Fatal, LOG_STATUS_FATAL, &msg);
             return Err(Status::Fatal);
         }
         Err(self.fail(&msg))
     }
 
+    #[inline]
     fn forward(&mut self, log: Log) -> Status {
+        if log.entries.is_empty() {
+            return Status::Ok;
+        }
         let mut worst = Status::Ok;
         for (s, cat, msg) in log.entries {
             let st = if s == StepStatus::Warning { Status::Warning } else { Status::Ok };
             worst = worst.max(st);
-            self.log(st, cat, &msg);
+            self.log_at(st, cat, &msg);
         }
         worst
     }
@@ -327,10 +384,13 @@ impl<M: Model> Instance<M> {
         if st >= Status::Error {
             return st;
         }
-        for (k, &vr) in vrs.iter().enumerate() {
-            match self.lookup("fmi2GetReal", vr, VarType::Real) {
-                Ok(i) => out[k] = self.values.real[self.decl.vars[i].slot],
-                Err(s) => return s,
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            match self.access.get(vr as usize) {
+                Some(a) if a.var_type == VarType::Real => *o = self.values.real[a.slot as usize],
+                _ => match self.lookup("fmi2GetReal", vr, VarType::Real) {
+                    Ok(i) => *o = self.values.real[self.decl.vars[i].slot],
+                    Err(s) => return s,
+                },
             }
         }
         st
@@ -341,10 +401,13 @@ impl<M: Model> Instance<M> {
         if st >= Status::Error {
             return st;
         }
-        for (k, &vr) in vrs.iter().enumerate() {
-            match self.lookup("fmi2GetInteger", vr, VarType::Integer) {
-                Ok(i) => out[k] = self.values.integer[self.decl.vars[i].slot],
-                Err(s) => return s,
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            match self.access.get(vr as usize) {
+                Some(a) if a.var_type == VarType::Integer => *o = self.values.integer[a.slot as usize],
+                _ => match self.lookup("fmi2GetInteger", vr, VarType::Integer) {
+                    Ok(i) => *o = self.values.integer[self.decl.vars[i].slot],
+                    Err(s) => return s,
+                },
             }
         }
         st
@@ -355,10 +418,13 @@ impl<M: Model> Instance<M> {
         if st >= Status::Error {
             return st;
         }
-        for (k, &vr) in vrs.iter().enumerate() {
-            match self.lookup("fmi2GetBoolean", vr, VarType::Boolean) {
-                Ok(i) => out[k] = self.values.boolean[self.decl.vars[i].slot] as i32,
-                Err(s) => return s,
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            match self.access.get(vr as usize) {
+                Some(a) if a.var_type == VarType::Boolean => *o = self.values.boolean[a.slot as usize] as i32,
+                _ => match self.lookup("fmi2GetBoolean", vr, VarType::Boolean) {
+                    Ok(i) => *o = self.values.boolean[self.decl.vars[i].slot] as i32,
+                    Err(s) => return s,
+                },
             }
         }
         st
@@ -414,63 +480,118 @@ impl<M: Model> Instance<M> {
 
     /// Before initialisation ends, any new parameter or input value makes the t = start outputs stale.
     fn touched(&mut self) {
-        if matches!(self.state, State::Instantiated | State::InitializationMode) {
+        if self.touches() {
             self.set_up = false;
         }
     }
 
+    #[inline(always)]
+    fn touches(&self) -> bool {
+        matches!(self.state, State::Instantiated | State::InitializationMode)
+    }
+
+    /// The fast path of a set: the value reference is a variable of type `want`, settable in
+    /// the current state, `x` finite, inside the declared range and accepted by the model; then
+    /// its slot. Anything else goes the checked way, which names what was refused.
+    #[inline(always)]
+    fn settable_slot(&self, state_bit: u8, vr: u32, want: VarType, x: f64) -> Option<usize> {
+        let a = self.access.get(vr as usize)?;
+        let ok = a.var_type == want
+            && a.settable_in & state_bit != 0
+            && x >= a.lo
+            && x <= a.hi
+            && M::check_value(&self.vars, &self.decl.vars[vr as usize].name, x).is_ok();
+        ok.then_some(a.slot as usize)
+    }
+
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
-        for (k, &vr) in vrs.iter().enumerate() {
-            let i = match self.lookup("fmi2SetReal", vr, VarType::Real) {
-                Ok(i) => i,
-                Err(s) => return s,
-            };
-            if let Err(s) = self.check_settable("fmi2SetReal", i) {
+        // The state changes only when a value is refused, and then the call returns.
+        let (bit, touches) = (self.state.bit(), self.touches());
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            if let Some(slot) = self.settable_slot(bit, vr, VarType::Real, x) {
+                self.values.real[slot] = x;
+                if touches {
+                    self.set_up = false;
+                }
+            } else if let Err(s) = self.set_real_checked(vr, x) {
                 return s;
             }
-            let slot = self.decl.vars[i].slot;
-            if let Err(s) = self.check_range("fmi2SetReal", i, vals[k]) {
-                return s;
-            }
-            self.values.real[slot] = vals[k];
-            self.touched();
         }
         Status::Ok
+    }
+
+    /// One value the checked way (type, state, finiteness, range, the model's check), with the
+    /// message that says what was refused.
+    #[cold]
+    fn set_real_checked(&mut self, vr: u32, x: f64) -> Result<(), Status> {
+        let i = self.lookup("fmi2SetReal", vr, VarType::Real)?;
+        self.check_settable("fmi2SetReal", i)?;
+        let slot = self.decl.vars[i].slot;
+        self.check_range("fmi2SetReal", i, x)?;
+        self.values.real[slot] = x;
+        self.touched();
+        Ok(())
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
-        for (k, &vr) in vrs.iter().enumerate() {
-            let i = match self.lookup("fmi2SetInteger", vr, VarType::Integer) {
-                Ok(i) => i,
-                Err(s) => return s,
-            };
-            if let Err(s) = self.check_settable("fmi2SetInteger", i) {
+        // The state changes only when a value is refused, and then the call returns.
+        let (bit, touches) = (self.state.bit(), self.touches());
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            if let Some(slot) = self.settable_slot(bit, vr, VarType::Integer, x as f64) {
+                self.values.integer[slot] = x;
+                if touches {
+                    self.set_up = false;
+                }
+            } else if let Err(s) = self.set_integer_checked(vr, x) {
                 return s;
             }
-            let slot = self.decl.vars[i].slot;
-            if let Err(s) = self.check_range("fmi2SetInteger", i, vals[k] as f64) {
-                return s;
-            }
-            self.values.integer[slot] = vals[k];
-            self.touched();
         }
         Status::Ok
     }
 
+    /// One value the checked way (type, state, finiteness, range, the model's check), with the
+    /// message that says what was refused.
+    #[cold]
+    fn set_integer_checked(&mut self, vr: u32, x: i32) -> Result<(), Status> {
+        let i = self.lookup("fmi2SetInteger", vr, VarType::Integer)?;
+        self.check_settable("fmi2SetInteger", i)?;
+        let slot = self.decl.vars[i].slot;
+        self.check_range("fmi2SetInteger", i, x as f64)?;
+        self.values.integer[slot] = x;
+        self.touched();
+        Ok(())
+    }
+
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
-        for (k, &vr) in vrs.iter().enumerate() {
-            let i = match self.lookup("fmi2SetBoolean", vr, VarType::Boolean) {
-                Ok(i) => i,
-                Err(s) => return s,
-            };
-            if let Err(s) = self.check_settable("fmi2SetBoolean", i) {
-                return s;
+        let (bit, touches) = (self.state.bit(), self.touches());
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            // Booleans have no range: only the type and the state are checked.
+            match self.access.get(vr as usize) {
+                Some(a) if a.var_type == VarType::Boolean && a.settable_in & bit != 0 => {
+                    self.values.boolean[a.slot as usize] = x != 0;
+                    if touches {
+                        self.set_up = false;
+                    }
+                }
+                _ => {
+                    if let Err(s) = self.set_boolean_checked(vr, x) {
+                        return s;
+                    }
+                }
             }
-            let slot = self.decl.vars[i].slot;
-            self.values.boolean[slot] = vals[k] != 0;
-            self.touched();
         }
         Status::Ok
+    }
+
+    /// One value the checked way (type, state), with the message that says what was refused.
+    #[cold]
+    fn set_boolean_checked(&mut self, vr: u32, x: i32) -> Result<(), Status> {
+        let i = self.lookup("fmi2SetBoolean", vr, VarType::Boolean)?;
+        self.check_settable("fmi2SetBoolean", i)?;
+        let slot = self.decl.vars[i].slot;
+        self.values.boolean[slot] = x != 0;
+        self.touched();
+        Ok(())
     }
 
     /// `fmi2DoStep`: the communication point must be the instance's own time.

@@ -1,6 +1,6 @@
 //! What a unit implements to become an FMU: its variables, its set-up and its step.
 
-use crate::model_description::ModelInfo;
+use crate::model_description::{ModelInfo, LOG_EVENTS, LOG_STATUS_WARNING};
 use crate::vars::{Declarations, Values};
 use std::path::PathBuf;
 
@@ -15,17 +15,18 @@ pub enum StepStatus {
 /// Messages a model hands to the importer's logger, through the export layer.
 #[derive(Debug, Default)]
 pub struct Log {
-    pub(crate) entries: Vec<(StepStatus, &'static str, String)>,
+    /// (status, index into `LOG_CATEGORIES`, message)
+    pub(crate) entries: Vec<(StepStatus, usize, String)>,
 }
 
 impl Log {
     /// An event (category `logEvents`, shown when debug logging is on).
     pub fn event(&mut self, msg: impl Into<String>) {
-        self.entries.push((StepStatus::Ok, "logEvents", msg.into()));
+        self.entries.push((StepStatus::Ok, LOG_EVENTS, msg.into()));
     }
     /// A warning (category `logStatusWarning`); the call returns `fmi2Warning`.
     pub fn warning(&mut self, msg: impl Into<String>) {
-        self.entries.push((StepStatus::Warning, "logStatusWarning", msg.into()));
+        self.entries.push((StepStatus::Warning, LOG_STATUS_WARNING, msg.into()));
     }
     pub fn worst(&self) -> StepStatus {
         self.entries.iter().map(|e| e.0).max().unwrap_or(StepStatus::Ok)

@@ -17,6 +17,13 @@ pub struct ModelInfo {
 }
 
 /// Log categories declared in `<LogCategories>`; their order is the bit order in the instance.
+/// Indices of the categories in [`LOG_CATEGORIES`] (the instance keeps one flag per index).
+pub const LOG_EVENTS: usize = 0;
+pub const LOG_STATUS_WARNING: usize = 1;
+pub const LOG_STATUS_ERROR: usize = 2;
+pub const LOG_STATUS_FATAL: usize = 3;
+pub const LOG_CALLS: usize = 4;
+
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ("logEvents", "Mode switches, resets and other events of the model (debug)"),
     ("logStatusWarning", "Calls that return fmi2Warning"),
@@ -250,4 +257,19 @@ pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
     let mut s = String::from_utf8(w.into_inner()).expect("XML is UTF-8");
     s.push('\n');
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The category indices the instance uses name the categories of the model description.
+    #[test]
+    fn log_category_indices_match_names() {
+        let at = |k: usize| LOG_CATEGORIES[k].0;
+        assert_eq!(
+            [at(LOG_EVENTS), at(LOG_STATUS_WARNING), at(LOG_STATUS_ERROR), at(LOG_STATUS_FATAL), at(LOG_CALLS)],
+            ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logCalls"]
+        );
+    }
 }

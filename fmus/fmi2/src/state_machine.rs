@@ -15,7 +15,7 @@ pub enum State {
 }
 
 impl State {
-    const fn bit(self) -> u8 {
+    pub(crate) const fn bit(self) -> u8 {
         match self {
             State::Instantiated => 1,
             State::InitializationMode => 2,
