@@ -12,7 +12,7 @@
 
 use crate::environment::Environment;
 use crate::torques::ExternalTorques;
-use adcs_core::attitude::{orthonormalise_step, orthonormality_error};
+use adcs_core::attitude::{orthonormalise_step, orthonormality_error_sq};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -280,7 +280,8 @@ pub fn rk4_step(
 pub fn keep_orthonormal(a: &mut Matrix3<f64>) -> bool {
     let mut corrected = false;
     for _ in 0..ORTHONORMALISE_MAX_PASSES {
-        if orthonormality_error(a) <= ORTHONORMALITY_THRESHOLD {
+        // the squared norm against the squared threshold: no square root per internal step
+        if orthonormality_error_sq(a) <= ORTHONORMALITY_THRESHOLD * ORTHONORMALITY_THRESHOLD {
             break;
         }
         *a = orthonormalise_step(a);
@@ -294,7 +295,7 @@ mod tests {
     use super::*;
     use crate::environment::EnvironmentModel;
     use crate::params::PlantParams;
-    use adcs_core::attitude::dcm_from_rotation_vector;
+    use adcs_core::attitude::{dcm_from_rotation_vector, orthonormality_error};
 
     fn setup() -> (MassProperties, Environment) {
         let p = PlantParams::default();

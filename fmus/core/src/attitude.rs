@@ -13,6 +13,17 @@ pub fn orthonormality_error(a: &Matrix3<f64>) -> f64 {
     (a * a.transpose() - Matrix3::identity()).norm()
 }
 
+/// `‖A Aᵀ − I‖_F²` from the six distinct entries of the symmetric `A Aᵀ` (the square of
+/// [`orthonormality_error`], to rounding, for checks made on every step).
+#[inline]
+pub fn orthonormality_error_sq(a: &Matrix3<f64>) -> f64 {
+    let row = |i: usize| Vector3::new(a[(i, 0)], a[(i, 1)], a[(i, 2)]);
+    let (r0, r1, r2) = (row(0), row(1), row(2));
+    let (d0, d1, d2) = (r0.dot(&r0) - 1.0, r1.dot(&r1) - 1.0, r2.dot(&r2) - 1.0);
+    let (o01, o02, o12) = (r0.dot(&r1), r0.dot(&r2), r1.dot(&r2));
+    d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (o01 * o01 + o02 * o02 + o12 * o12)
+}
+
 /// One step of the symmetric orthonormalisation `A ← 1.5 A − 0.5 A Aᵀ A`
 /// (seed report eq. 3); it converges quadratically to the nearest rotation.
 pub fn orthonormalise_step(a: &Matrix3<f64>) -> Matrix3<f64> {
@@ -65,6 +76,22 @@ pub fn dcm_from_rotation_vector(phi: &Vector3<f64>) -> Matrix3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Truth: the full product A Aᵀ − I. The symmetric form gives its square to 1e-15
+    /// (absolute, near rotations) and 1e-12 relative, on rotations, scaled and sheared matrices.
+    #[test]
+    fn orthonormality_error_sq_equals_full_product() {
+        for i in 0..200 {
+            let f = i as f64;
+            let a = dcm_from_rotation_vector(&Vector3::new((0.3 * f).sin(), (0.7 * f).cos(), 0.1 * f));
+            let mut b = a * (1.0 + 1e-7 * f);
+            b[(i % 3, (i / 3) % 3)] += 1e-9 * f;
+            for m in [a, b, a * 2.0] {
+                let (x, y) = (orthonormality_error_sq(&m).sqrt(), orthonormality_error(&m));
+                assert!((x - y).abs() <= 1e-15 + 1e-12 * y, "{x:e} vs {y:e}");
+            }
+        }
+    }
 
     /// Truth: a rotation by θ about a unit axis has principal angle θ (definition).
     #[test]
