@@ -431,13 +431,11 @@ impl Gnc {
         let mut bad = 0;
         for k in 0..meas.st_n.min(4) {
             let (sk, vk) = (meas.st_s_b[k], meas.st_v_n[k]);
-            if finite3(&sk)
-                && finite3(&vk)
-                && (sk.norm() - 1.0).abs() < UNIT_TOL
-                && (vk.norm() - 1.0).abs() < UNIT_TOL
-            {
-                s[n] = sk.normalize();
-                v[n] = vk.normalize();
+            let (ns, nv) = (sk.norm(), vk.norm());
+            if finite3(&sk) && finite3(&vk) && (ns - 1.0).abs() < UNIT_TOL && (nv - 1.0).abs() < UNIT_TOL {
+                // = normalize(), with the norm already at hand
+                s[n] = sk / ns;
+                v[n] = vk / nv;
                 n += 1;
             } else {
                 bad += 1;

@@ -20,11 +20,26 @@
 //! **Updates.** For a unit vector measured in B (star or normalised field) with its reference
 //! in N: ŝ = A_ref v, H = [[ŝ×], 0], y = s − ŝ, R = σ² I₃ (M&C's QUEST measurement model),
 //! K = P Hᵀ (H P Hᵀ + R)⁻¹, Joseph form P ← (I − KH) P (I − KH)ᵀ + K R Kᵀ, then symmetrised.
+//!
+//! **How it is computed** (the same filter, to rounding; the test `structured_filter_equals_dense_formulation`
+//! checks it against the dense 6×6 / 3-D textbook form):
+//! - Φ from the blocks of F = [[A, I], [C, D]] (A = −[ω×], C = F_ωα, D = F_ωω) with
+//!   F² = [[A² + C, A + D], [CA + DC, C + D²]]; then Φ P Φᵀ + Q_d on the upper triangle, mirrored
+//!   (P exactly symmetric). Vectors are rotated by A(q) without forming the matrix.
+//! - Each vector update in the plane orthogonal to ŝ: for an orthogonal pair t₁, t₂ ⊥ ŝ the
+//!   rotated measurement [t₁ t₂ ŝ]ᵀy has H rows t₁ᵀ[ŝ×], t₂ᵀ[ŝ×] and a third row that is exactly
+//!   zero (ŝᵀ[ŝ×] = 0), and R becomes σ² diag(‖t₁‖², ‖t₂‖², ‖ŝ‖²), so S is block-diagonal: the
+//!   third component changes neither K, nor δx, nor P, and adds (ŝ·y)²/(‖ŝ‖²σ²) to yᵀS⁻¹y; the
+//!   scale of t₁, t₂ cancels (K' = K₂ diag(‖t₁‖, ‖t₂‖)⁻¹), so they need no normalisation. The
+//!   2×2 S₂ is inverted in closed form, and the Joseph form uses KH = [K H_α, 0]:
+//!   (I − KH) P = P − K (P Hᵀ)ᵀ, then ((I − KH) P)(I − KH)ᵀ = (·) − ((·)_·α H_αᵀ) Kᵀ, plus K R Kᵀ,
+//!   on the upper triangle, mirrored. The stars are processed one after the other, each with its
+//!   reset, as before; the reset normalises δq ⊗ q once (δq's own normalisation is a scale).
 
 use adcs_core::attitude::skew;
 use adcs_core::constants::MU_EARTH_M3_S2;
 use adcs_core::quaternion::Quat;
-use nalgebra::{Matrix3, Matrix3x6, Matrix6, Matrix6x3, SMatrix, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 /// Largest internal propagation sub-step [s].
@@ -71,6 +86,127 @@ fn q_dot(q: &Vector4<f64>, w: &Vector3<f64>) -> Vector4<f64> {
     0.5 * Quat::from_parts(*w, 0.0).mul(&Quat(*q)).0
 }
 
+/// A 6×6 matrix as rows (row-major), for the hand-written covariance arithmetic.
+type M6 = [[f64; 6]; 6];
+/// A 3×3 matrix as rows.
+type M3 = [[f64; 3]; 3];
+
+/// P (symmetric) as rows: its storage is an array of columns, and the columns of a symmetric
+/// matrix are its rows.
+#[inline(always)]
+fn rows_of_symmetric(p: &Matrix6<f64>) -> &M6 {
+    &p.data.0
+}
+
+/// The symmetric matrix whose upper triangle is that of `u` (rows).
+#[inline(always)]
+fn symmetric_from_upper(u: &M6) -> Matrix6<f64> {
+    let mut out = [[0.0f64; 6]; 6];
+    for i in 0..6 {
+        for j in i..6 {
+            out[i][j] = u[i][j];
+            out[j][i] = u[i][j];
+        }
+    }
+    // symmetric: rows and columns coincide
+    Matrix6::from_data(nalgebra::ArrayStorage(out))
+}
+
+#[inline(always)]
+fn m3(a: &Matrix3<f64>) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[(i, j)]))
+}
+
+#[inline(always)]
+fn mul3(a: &M3, b: &M3) -> M3 {
+    let mut c = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for k in 0..3 {
+            let aik = a[i][k];
+            for j in 0..3 {
+                c[i][j] += aik * b[k][j];
+            }
+        }
+    }
+    c
+}
+
+/// The position terms of the gravity-gradient model, fixed over one propagation interval:
+/// r̂_N and 3μ/r³.
+#[derive(Clone, Copy, Debug)]
+struct GravityGradient {
+    r_hat_n: Vector3<f64>,
+    k: f64,
+}
+
+impl GravityGradient {
+    fn of(r_n_m: Option<Vector3<f64>>) -> Option<GravityGradient> {
+        r_n_m.map(|r_n| {
+            let r = r_n.norm();
+            GravityGradient { r_hat_n: r_n / r, k: 3.0 * MU_EARTH_M3_S2 / (r * r * r) }
+        })
+    }
+}
+
+/// Φ P Φᵀ + Q_d with Q_d = [[q_aa I, q_aw I], [q_aw I, q_ww I]], P symmetric: M = Φ P, then the
+/// upper triangle of M Φᵀ, mirrored, so the result is exactly symmetric (the same as the full
+/// product followed by ½(P + Pᵀ), to rounding).
+#[inline]
+fn congruence(phi: &M6, p: &Matrix6<f64>, q_aa: f64, q_aw: f64, q_ww: f64) -> Matrix6<f64> {
+    let p = rows_of_symmetric(p);
+    let mut m = [[0.0f64; 6]; 6];
+    for i in 0..6 {
+        for k in 0..6 {
+            let f = phi[i][k];
+            for j in 0..6 {
+                m[i][j] += f * p[k][j];
+            }
+        }
+    }
+    let mut u = [[0.0f64; 6]; 6];
+    for i in 0..6 {
+        for j in i..6 {
+            let mut x = 0.0;
+            for k in 0..6 {
+                x += m[i][k] * phi[j][k];
+            }
+            u[i][j] = x;
+        }
+    }
+    for i in 0..3 {
+        u[i][i] += q_aa;
+        u[i][i + 3] += q_aw;
+        u[i + 3][i + 3] += q_ww;
+    }
+    symmetric_from_upper(&u)
+}
+
+/// A(q) x for the quaternion `q` as [`Quat::to_dcm`] forms A (not necessarily unit: the RK4
+/// stages), without forming the matrix: (s² − ‖v‖²) x − 2s (v × x) + 2 (v·x) v.
+#[inline(always)]
+fn rotate(q: &Vector4<f64>, x: &Vector3<f64>) -> Vector3<f64> {
+    let v = Vector3::new(q[0], q[1], q[2]);
+    let s = q[3];
+    (s * s - v.norm_squared()) * x - (2.0 * s) * v.cross(x) + (2.0 * v.dot(x)) * v
+}
+
+/// An orthogonal pair (t₁, t₂) spanning the plane orthogonal to `u` (≠ 0): t₁ = a × u with a
+/// the coordinate axis least aligned with `u`, t₂ = u × t₁ (not normalised: ‖t₁‖² ≥ ⅔‖u‖²).
+#[inline]
+fn tangent_pair(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let a = u.abs();
+    let helper = if a.x <= a.y && a.x <= a.z {
+        Vector3::x()
+    } else if a.y <= a.z {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let t1 = helper.cross(u);
+    let t2 = u.cross(&t1);
+    (t1, t2)
+}
+
 impl Mekf {
     /// Starts the filter at `q_bn`, `omega` with P₀ = diag(σ_α² I, σ_ω² I).
     pub fn initialise(
@@ -109,41 +245,64 @@ impl Mekf {
             .sqrt()
     }
 
+    #[inline]
     fn omega_dot(
         inp: &DynamicsInput,
+        gg: &Option<GravityGradient>,
         q: &Vector4<f64>,
         w: &Vector3<f64>,
         h_rw: f64,
     ) -> Vector3<f64> {
-        let a = Quat(*q).to_dcm();
-        let mut tau = inp.m_cmd_b_am2.cross(&(a * inp.b_n_hold_t));
-        if let Some(r_n) = inp.r_n_m {
-            let r = r_n.norm();
-            let r_b = a * (r_n / r);
-            tau += 3.0 * MU_EARTH_M3_S2 / (r * r * r) * r_b.cross(&(inp.inertia * r_b));
+        let mut tau = inp.m_cmd_b_am2.cross(&rotate(q, &inp.b_n_hold_t));
+        if let Some(g) = gg {
+            let r_b = rotate(q, &g.r_hat_n);
+            tau += g.k * r_b.cross(&(inp.inertia * r_b));
         }
         let z = Vector3::z();
         let h_tot = inp.inertia * w + h_rw * z;
         inp.inertia_inv * (tau - w.cross(&h_tot) - inp.rw_torque_nm * z)
     }
 
-    fn f_matrix(inp: &DynamicsInput, q: &Quat, w: &Vector3<f64>, h_rw: f64) -> Matrix6<f64> {
+    /// Φ = I + FΔ + (FΔ)²/2 for F = [[A, I], [C, D]] (module documentation: A = −[ω×],
+    /// C = F_ωα, D = F_ωω), from F² = [[A² + C, A + D], [CA + DC, C + D²]].
+    fn phi(
+        inp: &DynamicsInput,
+        gg: &Option<GravityGradient>,
+        q: &Quat,
+        w: &Vector3<f64>,
+        h_rw: f64,
+        dt: f64,
+    ) -> M6 {
         let j = inp.inertia;
-        let mut f = Matrix6::zeros();
-        f.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-skew(w)));
-        f.fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&Matrix3::identity());
+        let a = m3(&-skew(w));
         let h_tot = j * w + h_rw * Vector3::z();
-        f.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(inp.inertia_inv * (skew(&h_tot) - skew(w) * j)));
-        if let Some(r_n) = inp.r_n_m {
-            let r = r_n.norm();
-            let rb = q.to_dcm() * (r_n / r);
-            let k = 3.0 * MU_EARTH_M3_S2 / (r * r * r);
-            let f_wa = inp.inertia_inv * (k * (skew(&rb) * j - skew(&(j * rb))) * skew(&rb));
-            f.fixed_view_mut::<3, 3>(3, 0).copy_from(&f_wa);
+        let d = m3(&(inp.inertia_inv * (skew(&h_tot) - skew(w) * j)));
+        let c = match gg {
+            Some(g) => {
+                let rb = rotate(&q.0, &g.r_hat_n);
+                Some(m3(&(inp.inertia_inv * (g.k * (skew(&rb) * j - skew(&(j * rb))) * skew(&rb)))))
+            }
+            None => None,
+        };
+        let h2 = 0.5 * dt * dt;
+        let a2 = mul3(&a, &a);
+        let d2 = mul3(&d, &d);
+        let (ca, dc) = match &c {
+            Some(c) => (mul3(c, &a), mul3(&d, c)),
+            None => ([[0.0; 3]; 3], [[0.0; 3]; 3]),
+        };
+        let c = c.unwrap_or([[0.0; 3]; 3]);
+        let mut phi = [[0.0f64; 6]; 6];
+        for r in 0..3 {
+            for k in 0..3 {
+                let id = if r == k { 1.0 } else { 0.0 };
+                phi[r][k] = id + a[r][k] * dt + (a2[r][k] + c[r][k]) * h2;
+                phi[r][k + 3] = id * dt + (a[r][k] + d[r][k]) * h2;
+                phi[r + 3][k] = c[r][k] * dt + (ca[r][k] + dc[r][k]) * h2;
+                phi[r + 3][k + 3] = id + d[r][k] * dt + (c[r][k] + d2[r][k]) * h2;
+            }
         }
-        f
+        phi
     }
 
     /// Propagates reference and covariance over `h` seconds (any h > 0; RK4 on (q, ω) on
@@ -154,51 +313,55 @@ impl Mekf {
         }
         let n = (h / MAX_SUBSTEP_S).ceil().max(1.0) as usize;
         let dt = h / n as f64;
+        let gg = GravityGradient::of(inp.r_n_m);
+        let q_aa = q_att * dt + q_rate * dt * dt * dt / 3.0;
+        let q_aw = 0.5 * q_rate * dt * dt;
+        let q_ww = q_rate * dt;
+        let h_at = |t: f64| inp.h_rw0_nms + inp.rw_torque_nm * t;
         let mut q = self.q_bn.0;
         let mut w = self.omega_bn_b;
         for k in 0..n {
             let t0 = k as f64 * dt;
-            let h_at = |t: f64| inp.h_rw0_nms + inp.rw_torque_nm * t;
             // covariance with the linearisation at the start of the sub-step
-            let f = Self::f_matrix(inp, &Quat(q), &w, h_at(t0)) * dt;
-            let phi = Matrix6::identity() + f + 0.5 * f * f;
-            let mut qd = Matrix6::zeros();
-            for i in 0..3 {
-                qd[(i, i)] = q_att * dt + q_rate * dt * dt * dt / 3.0;
-                qd[(i, i + 3)] = 0.5 * q_rate * dt * dt;
-                qd[(i + 3, i)] = 0.5 * q_rate * dt * dt;
-                qd[(i + 3, i + 3)] = q_rate * dt;
-            }
-            let p = phi * self.p * phi.transpose() + qd;
-            self.p = 0.5 * (p + p.transpose());
-            // RK4 on (q, ω)
-            let (k1q, k1w) = (q_dot(&q, &w), Self::omega_dot(inp, &q, &w, h_at(t0)));
-            let (q2, w2) = (q + 0.5 * dt * k1q, w + 0.5 * dt * k1w);
-            let (k2q, k2w) = (
-                q_dot(&q2, &w2),
-                Self::omega_dot(inp, &q2, &w2, h_at(t0 + 0.5 * dt)),
-            );
-            let (q3, w3) = (q + 0.5 * dt * k2q, w + 0.5 * dt * k2w);
-            let (k3q, k3w) = (
-                q_dot(&q3, &w3),
-                Self::omega_dot(inp, &q3, &w3, h_at(t0 + 0.5 * dt)),
-            );
-            let (q4, w4) = (q + dt * k3q, w + dt * k3w);
-            let (k4q, k4w) = (
-                q_dot(&q4, &w4),
-                Self::omega_dot(inp, &q4, &w4, h_at(t0 + dt)),
-            );
-            q += dt / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
-            w += dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
-            q /= q.norm();
+            let phi = Self::phi(inp, &gg, &Quat(q), &w, h_at(t0), dt);
+            self.p = congruence(&phi, &self.p, q_aa, q_aw, q_ww);
+            (q, w) = Self::rk4_substep(inp, &gg, &q, &w, t0, dt);
         }
         self.q_bn = Quat(q);
         self.omega_bn_b = w;
     }
 
+    /// One RK4 step of (q, ω) from `t0` (since the start of the interval) by `dt`, then q
+    /// normalised.
+    #[inline(always)]
+    fn rk4_substep(
+        inp: &DynamicsInput,
+        gg: &Option<GravityGradient>,
+        q: &Vector4<f64>,
+        w: &Vector3<f64>,
+        t0: f64,
+        dt: f64,
+    ) -> (Vector4<f64>, Vector3<f64>) {
+        let h_at = |t: f64| inp.h_rw0_nms + inp.rw_torque_nm * t;
+        let (q, w) = (*q, *w);
+        let (k1q, k1w) = (q_dot(&q, &w), Self::omega_dot(inp, gg, &q, &w, h_at(t0)));
+        let (q2, w2) = (q + 0.5 * dt * k1q, w + 0.5 * dt * k1w);
+        let (k2q, k2w) = (q_dot(&q2, &w2), Self::omega_dot(inp, gg, &q2, &w2, h_at(t0 + 0.5 * dt)));
+        let (q3, w3) = (q + 0.5 * dt * k2q, w + 0.5 * dt * k2w);
+        let (k3q, k3w) = (q_dot(&q3, &w3), Self::omega_dot(inp, gg, &q3, &w3, h_at(t0 + 0.5 * dt)));
+        let (q4, w4) = (q + dt * k3q, w + dt * k3w);
+        let (k4q, k4w) = (q_dot(&q4, &w4), Self::omega_dot(inp, gg, &q4, &w4, h_at(t0 + dt)));
+        let q = q + dt / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+        let w = w + dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+        (q * (1.0 / q.norm()), w)
+    }
+
     /// One vector update: `s_b` measured (unit, body), `v_n` its reference (unit, inertial),
     /// `sigma` its 1σ per axis [rad]. Returns the normalised innovation squared yᵀS⁻¹y, or
     /// None (state untouched) for non-finite input or a singular innovation covariance.
+    ///
+    /// Computed in the plane orthogonal to ŝ (module documentation): the K, the Joseph-form P
+    /// and the δx of the 3-D model, to rounding, with yᵀS⁻¹y = y₂ᵀS₂⁻¹y₂ + (ŝ·y)²/(‖ŝ‖²σ²).
     pub fn update_vector(
         &mut self,
         s_b: &Vector3<f64>,
@@ -208,33 +371,105 @@ impl Mekf {
         if !self.initialised {
             return None;
         }
-        let s_hat = self.a_bn() * v_n;
+        let s_hat = rotate(&self.q_bn.0, v_n);
         let y = s_b - s_hat;
-        if !y.iter().all(|x| x.is_finite()) || !(sigma > 0.0) {
+        if !(y.x.is_finite() && y.y.is_finite() && y.z.is_finite() && sigma > 0.0) {
             return None;
         }
-        let mut hm = Matrix3x6::zeros();
-        hm.fixed_view_mut::<3, 3>(0, 0).copy_from(&skew(&s_hat));
-        let r = Matrix3::identity() * (sigma * sigma);
-        let s = hm * self.p * hm.transpose() + r;
-        let s_inv = s.try_inverse()?;
-        let k: Matrix6x3<f64> = self.p * hm.transpose() * s_inv;
-        let dx = k * y;
-        let ikh = Matrix6::identity() - k * hm;
-        let p = ikh * self.p * ikh.transpose() + k * r * k.transpose();
-        if !p.iter().all(|x| x.is_finite()) {
+        let r = sigma * sigma;
+        let n2 = s_hat.norm_squared();
+        if !(n2 > 0.0) {
+            // H = 0: nothing is observed; P and the state stay (up to the reset's renormalisation).
+            self.reset(&SMatrix::<f64, 6, 1>::zeros());
+            return Some(y.norm_squared() / r);
+        }
+        // The plane orthogonal to ŝ through the orthogonal, not normalised, pair t₁ = a × ŝ,
+        // t₂ = ŝ × t₁ (a the axis least aligned with ŝ): with T = D E (E orthonormal rows,
+        // D = diag(‖t₁‖, ‖t₂‖)) the measurement T y, H' = T[ŝ×], R' = σ² D² gives
+        // K' = K₂ D⁻¹, so K'H', K'R'K'ᵀ, K' T y and the NIS are those of the orthonormal
+        // plane: no square root needed.
+        let (t1, t2) = tangent_pair(&s_hat);
+        // rows of the 2-D H (attitude part; the rate part is zero): h_k = t_kᵀ[ŝ×] = (t_k × ŝ)ᵀ
+        let h = [t1.cross(&s_hat), t2.cross(&s_hat)];
+        let y2 = [t1.dot(&y), t2.dot(&y)];
+        let rk = [r * t1.norm_squared(), r * t2.norm_squared()];
+        let y3 = s_hat.dot(&y);
+        let p = rows_of_symmetric(&self.p);
+        // U = P Hᵀ (6×2)
+        let mut uu = [[0.0f64; 2]; 6];
+        for (i, row) in uu.iter_mut().enumerate() {
+            for (k, hk) in h.iter().enumerate() {
+                row[k] = p[i][0] * hk.x + p[i][1] * hk.y + p[i][2] * hk.z;
+            }
+        }
+        // S = H P Hᵀ + σ² I (2×2, symmetric)
+        let s00 = h[0].x * uu[0][0] + h[0].y * uu[1][0] + h[0].z * uu[2][0] + rk[0];
+        let s11 = h[1].x * uu[0][1] + h[1].y * uu[1][1] + h[1].z * uu[2][1] + rk[1];
+        let s01 = 0.5
+            * (h[0].x * uu[0][1] + h[0].y * uu[1][1] + h[0].z * uu[2][1]
+                + h[1].x * uu[0][0]
+                + h[1].y * uu[1][0]
+                + h[1].z * uu[2][0]);
+        let det = s00 * s11 - s01 * s01;
+        if !(det != 0.0 && det.is_finite()) {
             return None;
         }
-        self.p = 0.5 * (p + p.transpose());
-        self.reset(&SMatrix::<f64, 6, 1>::from(dx));
-        Some(y.dot(&(s_inv * y)))
+        let inv_det = 1.0 / det;
+        let inv = [[s11 * inv_det, -s01 * inv_det], [-s01 * inv_det, s00 * inv_det]];
+        // K = U S⁻¹ = (U adj S) / det (6×2): the products need not wait for the division;
+        // δx = K y₂
+        let mut kk = [[0.0f64; 2]; 6];
+        let mut dx = SMatrix::<f64, 6, 1>::zeros();
+        for i in 0..6 {
+            kk[i][0] = (uu[i][0] * s11 - uu[i][1] * s01) * inv_det;
+            kk[i][1] = (uu[i][1] * s00 - uu[i][0] * s01) * inv_det;
+            dx[i] = kk[i][0] * y2[0] + kk[i][1] * y2[1];
+        }
+        // Joseph form P ← (I − KH) P (I − KH)ᵀ + K R Kᵀ, with KH = [K H_α, 0] (the rate part of H
+        // is zero), P symmetric and U = P Hᵀ:
+        //   L P = (I − KH) P = P − K (H P) = P − K Uᵀ,
+        //   (L P) Lᵀ = L P − ((L P)_·α H_αᵀ) Kᵀ = L P − W Kᵀ,  W = (L P)_·α H_αᵀ (6×2),
+        //   + K R Kᵀ (R diagonal); the upper triangle, mirrored.
+        let mut lp = [[0.0f64; 6]; 6];
+        for i in 0..6 {
+            for j in 0..6 {
+                lp[i][j] = p[i][j] - (kk[i][0] * uu[j][0] + kk[i][1] * uu[j][1]);
+            }
+        }
+        let mut ww = [[0.0f64; 2]; 6];
+        for i in 0..6 {
+            for k in 0..2 {
+                ww[i][k] = lp[i][0] * h[k].x + lp[i][1] * h[k].y + lp[i][2] * h[k].z;
+            }
+        }
+        let mut u = [[0.0f64; 6]; 6];
+        let mut finite = true;
+        for i in 0..6 {
+            for j in i..6 {
+                let x = lp[i][j] - (ww[i][0] * kk[j][0] + ww[i][1] * kk[j][1])
+                    + (rk[0] * kk[i][0] * kk[j][0] + rk[1] * kk[i][1] * kk[j][1]);
+                finite &= x.is_finite();
+                u[i][j] = x;
+            }
+        }
+        if !finite {
+            return None;
+        }
+        self.p = symmetric_from_upper(&u);
+        self.reset(&dx);
+        let nis2 = y2[0] * (inv[0][0] * y2[0] + inv[0][1] * y2[1]) + y2[1] * (inv[1][0] * y2[0] + inv[1][1] * y2[1]);
+        Some(nis2 + y3 * y3 / (n2 * r))
     }
 
     /// Moves the error state into the reference: q ← δq(δα) ⊗ q, ω ← ω + δω.
     fn reset(&mut self, dx: &SMatrix<f64, 6, 1>) {
         let da = Vector3::new(dx[0], dx[1], dx[2]);
         let dw = Vector3::new(dx[3], dx[4], dx[5]);
-        self.q_bn = Quat::from_small_angle(&da).mul(&self.q_bn).normalized();
+        // q ← δq(δα) ⊗ q, δq = [δα/2; 1]/‖·‖, normalised: the product is bilinear, so the
+        // normalisation of δq folds into the final one.
+        let dq = Quat(Vector4::new(0.5 * da.x, 0.5 * da.y, 0.5 * da.z, 1.0));
+        let q = dq.mul(&self.q_bn).0;
+        self.q_bn = Quat(q * (1.0 / q.norm()));
         self.omega_bn_b += dw;
     }
 }
@@ -251,6 +486,152 @@ mod tests {
 
     fn gauss3(rng: &mut ChaCha8Rng) -> Vector3<f64> {
         Vector3::from_fn(|_, _| StandardNormal.sample(rng))
+    }
+
+    use nalgebra::{Matrix3x6, Matrix6x3};
+
+    /// The dense 6×6 formulation of the filter (the textbook form, as first written): Φ from
+    /// the full F, P ← ½(P' + P'ᵀ) with P' = Φ P Φᵀ + Q_d, and the 3-D vector update with
+    /// H = [[ŝ×], 0] and the Joseph form on 6×6 matrices. The filter must agree with it to
+    /// rounding.
+    mod dense {
+        use super::*;
+
+        fn f_matrix(inp: &DynamicsInput, q: &Quat, w: &Vector3<f64>, h_rw: f64) -> Matrix6<f64> {
+            let j = inp.inertia;
+            let mut f = Matrix6::zeros();
+            f.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-skew(w)));
+            f.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+            let h_tot = j * w + h_rw * Vector3::z();
+            f.fixed_view_mut::<3, 3>(3, 3)
+                .copy_from(&(inp.inertia_inv * (skew(&h_tot) - skew(w) * j)));
+            if let Some(r_n) = inp.r_n_m {
+                let r = r_n.norm();
+                let rb = q.to_dcm() * (r_n / r);
+                let k = 3.0 * MU_EARTH_M3_S2 / (r * r * r);
+                let f_wa = inp.inertia_inv * (k * (skew(&rb) * j - skew(&(j * rb))) * skew(&rb));
+                f.fixed_view_mut::<3, 3>(3, 0).copy_from(&f_wa);
+            }
+            f
+        }
+
+        pub fn propagate(m: &mut Mekf, inp: &DynamicsInput, h: f64, q_att: f64, q_rate: f64) {
+            let n = (h / MAX_SUBSTEP_S).ceil().max(1.0) as usize;
+            let dt = h / n as f64;
+            let gg = GravityGradient::of(inp.r_n_m);
+            let mut q = m.q_bn.0;
+            let mut w = m.omega_bn_b;
+            for k in 0..n {
+                let t0 = k as f64 * dt;
+                let h_at = |t: f64| inp.h_rw0_nms + inp.rw_torque_nm * t;
+                let f = f_matrix(inp, &Quat(q), &w, h_at(t0)) * dt;
+                let phi = Matrix6::identity() + f + 0.5 * f * f;
+                let mut qd = Matrix6::zeros();
+                for i in 0..3 {
+                    qd[(i, i)] = q_att * dt + q_rate * dt * dt * dt / 3.0;
+                    qd[(i, i + 3)] = 0.5 * q_rate * dt * dt;
+                    qd[(i + 3, i)] = 0.5 * q_rate * dt * dt;
+                    qd[(i + 3, i + 3)] = q_rate * dt;
+                }
+                let p = phi * m.p * phi.transpose() + qd;
+                m.p = 0.5 * (p + p.transpose());
+                let od = |q: &Vector4<f64>, w: &Vector3<f64>, t: f64| Mekf::omega_dot(inp, &gg, q, w, h_at(t));
+                let (k1q, k1w) = (q_dot(&q, &w), od(&q, &w, t0));
+                let (q2, w2) = (q + 0.5 * dt * k1q, w + 0.5 * dt * k1w);
+                let (k2q, k2w) = (q_dot(&q2, &w2), od(&q2, &w2, t0 + 0.5 * dt));
+                let (q3, w3) = (q + 0.5 * dt * k2q, w + 0.5 * dt * k2w);
+                let (k3q, k3w) = (q_dot(&q3, &w3), od(&q3, &w3, t0 + 0.5 * dt));
+                let (q4, w4) = (q + dt * k3q, w + dt * k3w);
+                let (k4q, k4w) = (q_dot(&q4, &w4), od(&q4, &w4, t0 + dt));
+                q += dt / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+                w += dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+                q /= q.norm();
+            }
+            m.q_bn = Quat(q);
+            m.omega_bn_b = w;
+        }
+
+        pub fn update_vector(m: &mut Mekf, s_b: &Vector3<f64>, v_n: &Vector3<f64>, sigma: f64) -> Option<f64> {
+            let s_hat = m.a_bn() * v_n;
+            let y = s_b - s_hat;
+            let mut hm = Matrix3x6::zeros();
+            hm.fixed_view_mut::<3, 3>(0, 0).copy_from(&skew(&s_hat));
+            let r = Matrix3::identity() * (sigma * sigma);
+            let s = hm * m.p * hm.transpose() + r;
+            let s_inv = s.try_inverse()?;
+            let k: Matrix6x3<f64> = m.p * hm.transpose() * s_inv;
+            let dx = k * y;
+            let ikh = Matrix6::identity() - k * hm;
+            let p = ikh * m.p * ikh.transpose() + k * r * k.transpose();
+            m.p = 0.5 * (p + p.transpose());
+            let da = Vector3::new(dx[0], dx[1], dx[2]);
+            m.q_bn = Quat::from_small_angle(&da).mul(&m.q_bn).normalized();
+            m.omega_bn_b += Vector3::new(dx[3], dx[4], dx[5]);
+            Some(y.dot(&(s_inv * y)))
+        }
+    }
+
+    /// Truth: the dense textbook formulation above. From the default initial covariance (so the
+    /// gains start far from steady state), with gravity gradient, a magnetic torque, a wheel
+    /// ramp and a non-diagonal inertia, 300 cycles of propagation (0.1 s) and updates (4 stars
+    /// at 5e-5 rad, one field direction at 0.02 rad) give the same quaternion (1e-13), rate
+    /// (1e-12 rad/s), covariance (1e-9 of √(P_ii P_jj)) and normalised innovations (1e-9
+    /// relative); P stays exactly symmetric. (With a much larger P₀, 0.2 rad, it is the dense
+    /// form that loses digits: its 3×3 S = [ŝ×]P[ŝ×]ᵀ + σ²I has a condition number of 1e7 and
+    /// its NIS is off by 2e-7, while the plane form agrees to 1e-13 with the NIS evaluated in
+    /// exact rational arithmetic from the same inputs.)
+    #[test]
+    fn structured_filter_equals_dense_formulation() {
+        // the GNC's default P₀ (mekf_p0_att, mekf_p0_rate)
+        const P0_ATT: f64 = 1e-2;
+        const P0_RATE: f64 = 0.2;
+        let inertia = Matrix3::new(62.46, 0.3, -0.2, 0.3, 81.04, 0.5, -0.2, 0.5, 62.45);
+        let inertia_inv = inertia.try_inverse().unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut a = Mekf::default();
+        a.initialise(Quat::from_dcm(&dcm_from_rotation_vector(&Vector3::new(0.3, -0.2, 1.0))), Vector3::new(0.01, -0.02, 0.005), P0_ATT, P0_RATE);
+        let mut b = a.clone();
+        let (mut max_nis, mut max_p, mut max_q, mut max_w) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let stars: Vec<Vector3<f64>> = (0..4).map(|_| (Vector3::z() * 3.0 + gauss3(&mut rng)).normalize()).collect();
+        for step in 0..300 {
+            let t = step as f64 * 0.1;
+            let inp = DynamicsInput {
+                inertia: &inertia,
+                inertia_inv: &inertia_inv,
+                m_cmd_b_am2: Vector3::new(3.0, -2.0, 1.0),
+                b_n_hold_t: Vector3::new(2e-5, -1e-5, 3e-5),
+                rw_torque_nm: 1e-3,
+                h_rw0_nms: 0.2 + 1e-4 * t,
+                // every third step without the gravity-gradient model (C = 0 in Φ)
+                r_n_m: (step % 3 > 0).then(|| Vector3::new(6878e3 * (1e-3 * t).cos(), 6878e3 * (1e-3 * t).sin(), 1e5)),
+            };
+            a.propagate(&inp, 0.1, 1e-14, 1e-13);
+            dense::propagate(&mut b, &inp, 0.1, 1e-14, 1e-13);
+            let a_true = dcm_from_rotation_vector(&Vector3::new(0.3 + 0.01 * t, -0.2 - 0.02 * t, 1.0 + 0.005 * t));
+            let mut vecs: Vec<(Vector3<f64>, Vector3<f64>, f64)> = stars
+                .iter()
+                .map(|v| ((a_true * v + gauss3(&mut rng) * 5e-5).normalize(), *v, 5e-5))
+                .collect();
+            let bn = Vector3::new(0.3, -0.5, 0.8).normalize();
+            vecs.push(((a_true * bn + gauss3(&mut rng) * 0.02).normalize(), bn, 0.02));
+            for (s, v, sig) in &vecs {
+                let na = a.update_vector(s, v, *sig).unwrap();
+                let nb = dense::update_vector(&mut b, s, v, *sig).unwrap();
+                max_nis = max_nis.max((na - nb).abs() / nb.abs().max(1.0));
+            }
+            assert!((a.p - a.p.transpose()).norm() == 0.0);
+            let rel = |x: f64, y: f64, scale: f64| (x - y).abs() / scale;
+            for i in 0..6 {
+                for j in 0..6 {
+                    let scale = (b.p[(i, i)] * b.p[(j, j)]).sqrt();
+                    max_p = max_p.max(rel(a.p[(i, j)], b.p[(i, j)], scale));
+                }
+            }
+            max_q = max_q.max((a.q_bn.0 - b.q_bn.0).norm());
+            max_w = max_w.max((a.omega_bn_b - b.omega_bn_b).norm());
+        }
+        eprintln!("structured vs dense: NIS {max_nis:.1e}, P {max_p:.1e} rel, q {max_q:.1e}, ω {max_w:.1e} rad/s");
+        assert!(max_nis < 1e-9 && max_p < 1e-9 && max_q < 1e-13 && max_w < 1e-12);
     }
 
     /// Truth: the reset is multiplicative — after an update A(q) stays a rotation and

@@ -7,6 +7,15 @@
 //! convention, A(q) = A_BN) is its eigenvector of the largest eigenvalue.
 //! The error δα defined by A_true = (I − [δα×]) A_est has, to first order,
 //! covariance P = (Σ aᵢ (I − sᵢ sᵢᵀ))⁻¹ in body axes.
+//!
+//! **The eigen-pair** is computed directly rather than by a general symmetric eigensolver:
+//! λ_max by Newton's method on the characteristic polynomial of K (Shuster's form,
+//! det(λI − K) = λ⁴ − (a + b)λ² − cλ + (ab + cσ − d), a = σ² − κ, b = σ² + zᵀz,
+//! c = Δ + zᵀSz, d = zᵀS²z, κ = tr adj S, Δ = det S) from λ₀ = Σ aᵢ ≥ λ_max, and the
+//! eigenvector as the largest column of adj(K − λ_max I), which for a simple eigenvalue is
+//! proportional to q qᵀ (no singularity at any attitude). It is the same eigenvector, to
+//! rounding, as the full decomposition, which remains the fallback when the iteration does not
+//! settle (a test compares both).
 
 use adcs_core::quaternion::Quat;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
@@ -42,6 +51,9 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
     let mut lambda0 = 0.0;
     let mut best_sep_b: f64 = 0.0;
     let mut best_sep_n: f64 = 0.0;
+    // the normalised vectors so far (up to 4 on the stack; more are normalised again)
+    let mut unit_b = [Vector3::zeros(); 4];
+    let mut unit_n = [Vector3::zeros(); 4];
     for i in 0..n {
         let (si, vi, wi) = (s_b[i], v_n[i], w[i]);
         if !(wi.is_finite() && wi > 0.0) {
@@ -53,15 +65,26 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
         }
         let (si, vi) = (si / ns, vi / nv);
         for j in 0..i {
-            best_sep_b = best_sep_b.max(si.cross(&(s_b[j] / s_b[j].norm())).norm());
-            best_sep_n = best_sep_n.max(vi.cross(&(v_n[j] / v_n[j].norm())).norm());
+            let (sj, vj) = if j < 4 {
+                (unit_b[j], unit_n[j])
+            } else {
+                (s_b[j] / s_b[j].norm(), v_n[j] / v_n[j].norm())
+            };
+            // squared sines (compared with the squared limit below: no square roots)
+            best_sep_b = best_sep_b.max(si.cross(&sj).norm_squared());
+            best_sep_n = best_sep_n.max(vi.cross(&vj).norm_squared());
+        }
+        if i < 4 {
+            unit_b[i] = si;
+            unit_n[i] = vi;
         }
         b += wi * si * vi.transpose();
         z += wi * si.cross(&vi);
         info += wi * (Matrix3::identity() - si * si.transpose());
         lambda0 += wi;
     }
-    if best_sep_b < MIN_SEPARATION_SIN || best_sep_n < MIN_SEPARATION_SIN {
+    let min_sep2 = MIN_SEPARATION_SIN * MIN_SEPARATION_SIN;
+    if best_sep_b < min_sep2 || best_sep_n < min_sep2 {
         return None;
     }
     let sigma = b.trace();
@@ -72,16 +95,10 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
     k.fixed_view_mut::<3, 1>(0, 3).copy_from(&z);
     k.fixed_view_mut::<1, 3>(3, 0).copy_from(&z.transpose());
     k[(3, 3)] = sigma;
-    let eig = k.symmetric_eigen();
-    let (i_max, lambda_max) =
-        eig.eigenvalues
-            .iter()
-            .enumerate()
-            .fold(
-                (0, f64::NEG_INFINITY),
-                |acc, (i, &l)| if l > acc.1 { (i, l) } else { acc },
-            );
-    let v: Vector4<f64> = eig.eigenvectors.column(i_max).into();
+    let (v, lambda_max) = match largest_eigenpair(&k, &s, sigma, &z, lambda0) {
+        Some(pair) => pair,
+        None => largest_eigenpair_by_decomposition(&k),
+    };
     if !v.iter().all(|x| x.is_finite()) {
         return None;
     }
@@ -96,6 +113,104 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
         cov_b_rad2: 0.5 * (cov + cov.transpose()),
         loss: lambda0 - lambda_max,
     })
+}
+
+/// The eigenvector (any norm, any sign) and eigenvalue of the largest eigenvalue of `k` by a
+/// full symmetric eigen-decomposition.
+fn largest_eigenpair_by_decomposition(k: &Matrix4<f64>) -> (Vector4<f64>, f64) {
+    let eig = k.symmetric_eigen();
+    let (i_max, lambda_max) = eig
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |acc, (i, &l)| if l > acc.1 { (i, l) } else { acc });
+    (eig.eigenvectors.column(i_max).into(), lambda_max)
+}
+
+/// Determinant of the 3×3 submatrix of `m` on `rows` × `cols`.
+#[inline(always)]
+fn minor3(m: &Matrix4<f64>, rows: [usize; 3], cols: [usize; 3]) -> f64 {
+    let a = |i: usize, j: usize| m[(rows[i], cols[j])];
+    a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) - a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0))
+        + a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0))
+}
+
+/// The indices 0..4 other than `j`.
+#[inline(always)]
+fn others(j: usize) -> [usize; 3] {
+    match j {
+        0 => [1, 2, 3],
+        1 => [0, 2, 3],
+        2 => [0, 1, 3],
+        _ => [0, 1, 2],
+    }
+}
+
+/// The largest eigenvalue of Davenport's K = [[S − σI, z], [zᵀ, σ]] by Newton's method on its
+/// characteristic polynomial from λ₀ (an upper bound), and its eigenvector as the largest
+/// column of adj(K − λI) (module documentation). None when the iteration does not settle or
+/// the adjugate vanishes (a multiple eigenvalue); the caller then decomposes K.
+fn largest_eigenpair(
+    k: &Matrix4<f64>,
+    s: &Matrix3<f64>,
+    sigma: f64,
+    z: &Vector3<f64>,
+    lambda0: f64,
+) -> Option<(Vector4<f64>, f64)> {
+    let kappa = s[(1, 1)] * s[(2, 2)] - s[(1, 2)] * s[(2, 1)] + s[(0, 0)] * s[(2, 2)] - s[(0, 2)] * s[(2, 0)]
+        + s[(0, 0)] * s[(1, 1)]
+        - s[(0, 1)] * s[(1, 0)];
+    let delta = s.determinant();
+    let sz = s * z;
+    let a = sigma * sigma - kappa;
+    let b = sigma * sigma + z.dot(z);
+    let c = delta + z.dot(&sz);
+    let d = z.dot(&(s * sz));
+    let e = a * b + c * sigma - d;
+    let ab = a + b;
+    let mut lambda = lambda0;
+    let mut settled = false;
+    for _ in 0..30 {
+        let l2 = lambda * lambda;
+        let f = (l2 - ab) * l2 - c * lambda + e;
+        let fp = (4.0 * l2 - 2.0 * ab) * lambda - c;
+        if !(fp > 0.0 && f.is_finite()) {
+            return None;
+        }
+        let step = f / fp;
+        lambda -= step;
+        if step.abs() <= 1e-14 * lambda0.abs() {
+            settled = true;
+            break;
+        }
+    }
+    if !settled {
+        return None;
+    }
+    let mut m = *k;
+    for i in 0..4 {
+        m[(i, i)] -= lambda;
+    }
+    // adj(M) is symmetric (M is); its diagonal holds the principal 3×3 minors
+    let diag: [f64; 4] = std::array::from_fn(|j| minor3(&m, others(j), others(j)));
+    let (j, _) = diag
+        .iter()
+        .enumerate()
+        .fold((0, -1.0), |acc, (i, &x)| if x.abs() > acc.1 { (i, x.abs()) } else { acc });
+    let v = Vector4::from_fn(|i, _| {
+        if i == j {
+            diag[j]
+        } else {
+            let sign = if (i + j) % 2 == 0 { 1.0 } else { -1.0 };
+            sign * minor3(&m, others(i), others(j))
+        }
+    });
+    let scale = lambda0.abs().max(f64::MIN_POSITIVE);
+    // a simple eigenvalue gives |adj| ~ Π|λᵢ − λ| ≫ rounding; a multiple one gives ~0
+    if !(v.norm() > 1e-10 * scale * scale * scale && v.iter().all(|x| x.is_finite())) {
+        return None;
+    }
+    Some((v, lambda))
 }
 
 #[cfg(test)]
@@ -133,6 +248,57 @@ mod tests {
             assert!(err < 1e-9, "case {case}: {err:e} rad");
             assert!(sol.loss.abs() < 1e-9);
         }
+    }
+
+    /// Truth: the full symmetric eigen-decomposition of K. For noisy star sets (2 to 4 stars,
+    /// 10″ and 1° noise, the GNC's weights 1/σ² and unit weights) at 2000 random attitudes,
+    /// including rotations near 180°, the direct eigen-pair gives the same quaternion to
+    /// 1e-12 and the same λ_max to 1e-13 relative.
+    #[test]
+    fn direct_eigenpair_equals_decomposition() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut worst_q: f64 = 0.0;
+        let mut worst_l: f64 = 0.0;
+        for case in 0..2000 {
+            let axis: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(&mut rng));
+            let angle = if case % 10 == 0 { std::f64::consts::PI - 1e-6 * case as f64 } else { 3.0 * (case as f64 * 0.37).sin() };
+            let a = dcm_from_rotation_vector(&(axis.normalize() * angle));
+            let n = 2 + case % 3;
+            let noise = if case % 2 == 0 { 10.0 * crate::params::ARCSEC } else { 1f64.to_radians() };
+            let s: Vec<Vector3<f64>> = stars()[..n]
+                .iter()
+                .map(|si| {
+                    let e: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(&mut rng));
+                    (si + e * noise).normalize()
+                })
+                .collect();
+            let v: Vec<Vector3<f64>> = stars()[..n].iter().map(|si| a.transpose() * si).collect();
+            let w = if case % 4 < 2 { 1.0 / (noise * noise) } else { 1.0 };
+            let sol = solve(&s, &v, &vec![w; n]).unwrap();
+            // the same K, decomposed
+            let mut b = Matrix3::zeros();
+            let mut z = Vector3::zeros();
+            for i in 0..n {
+                b += w * s[i] * v[i].transpose();
+                z += w * s[i].cross(&v[i]);
+            }
+            let sigma = b.trace();
+            let mut k = Matrix4::zeros();
+            k.fixed_view_mut::<3, 3>(0, 0).copy_from(&(b + b.transpose() - sigma * Matrix3::identity()));
+            k.fixed_view_mut::<3, 1>(0, 3).copy_from(&z);
+            k.fixed_view_mut::<1, 3>(3, 0).copy_from(&z.transpose());
+            k[(3, 3)] = sigma;
+            let (q, l) = largest_eigenpair_by_decomposition(&k);
+            let mut q = Quat(q).normalized();
+            if q.scalar() < 0.0 {
+                q = Quat(-q.0);
+            }
+            let lambda0 = w * n as f64;
+            worst_q = worst_q.max((q.0 - sol.q_bn.0).norm());
+            worst_l = worst_l.max(((lambda0 - sol.loss) - l).abs() / lambda0);
+        }
+        eprintln!("direct vs decomposition: quaternion {worst_q:.1e}, λ_max {worst_l:.1e} relative");
+        assert!(worst_q < 1e-12 && worst_l < 1e-13, "{worst_q:e} {worst_l:e}");
     }
 
     /// Truth: the problem statement — fewer than two, or parallel, vectors are refused.

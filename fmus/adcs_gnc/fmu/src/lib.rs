@@ -336,9 +336,8 @@ impl Model for GncFmu {
         self.tracker = SampleTracker::default();
         let _ = self.tracker.update(values, v);
         let meas = measurements(v, values, true, true);
-        let out = gnc.initialize(&meas).clone();
+        write_outputs(v, values, gnc.initialize(&meas));
         forward_events(&mut gnc, log);
-        write_outputs(v, values, &out);
         self.gnc = Some(gnc);
         Ok(())
     }
@@ -347,9 +346,8 @@ impl Model for GncFmu {
         let (mag_new, st_new) = self.tracker.update(values, v);
         let meas = measurements(v, values, mag_new, st_new);
         let gnc = self.gnc.as_mut().ok_or("the GNC is not initialised")?;
-        let out = gnc.step(t, h, &meas).clone();
+        write_outputs(v, values, gnc.step(t, h, &meas));
         forward_events(gnc, log);
-        write_outputs(v, values, &out);
         Ok(())
     }
 
