@@ -69,6 +69,8 @@ pub fn unit_vector_from_ra_dec(ra_rad: f64, dec_rad: f64) -> Vector3<f64> {
 #[derive(Clone, Debug)]
 pub struct Catalogue {
     stars: Vec<Star>,
+    /// FNV-1a of every star's id, V and unit vector: what a [`ConeCache`] is valid for.
+    fingerprint: u64,
     index: SkyIndex,
     vmag_limit: f64,
     epoch_jyear: f64,
@@ -81,6 +83,7 @@ impl Default for Catalogue {
     fn default() -> Self {
         Catalogue {
             stars: Vec::new(),
+            fingerprint: fingerprint(&[]),
             index: SkyIndex::build(&[]),
             vmag_limit: f64::NEG_INFINITY,
             epoch_jyear: f64::NAN,
@@ -144,7 +147,7 @@ impl Catalogue {
             return Err(format!("star id {} appears twice", w[0].id));
         }
         let index = SkyIndex::build(&stars);
-        Ok(Catalogue { stars, index, vmag_limit, epoch_jyear, source: source.to_string() })
+        Ok(Catalogue { fingerprint: fingerprint(&stars), stars, index, vmag_limit, epoch_jyear, source: source.to_string() })
     }
 
     /// The committed Hipparcos extract (`data/hipparcos_v6p5.csv`, compiled in), parsed.
@@ -316,6 +319,81 @@ impl Catalogue {
         self.index.brightest(centre_n, clamp_radius(radius_rad), vmag_limit, out)
     }
 
+    /// Same as [`Catalogue::brightest_in_cone`], through `cache`, for a centre that moves slowly
+    /// from one query to the next (a star tracker's boresight while pointing or slewing).
+    ///
+    /// The cache holds the [`CONE_CACHE_LEN`] brightest stars (V, then id) with V ≤ `vmag_limit`
+    /// of a wider cone, radius + [`CONE_CACHE_SLACK_RAD`], around an earlier centre c₀. For a
+    /// centre c within the slack of c₀ the query's cone lies inside the wide one, so scanning the
+    /// cached stars in order with the index's exact test `v·c ≥ cos r` finds the brightest stars
+    /// of the query's cone, in order: any brighter star of that cone is in the wide cone and
+    /// ahead in the order, hence cached. When the scan runs out before `out` is full and the list
+    /// was cut at its length, the direct query answers. The result is therefore always exactly
+    /// that of [`Catalogue::brightest_in_cone`]. A centre outside the slack rebuilds the cache
+    /// around itself with one query of the wide cone; a centre that moved more than the slack
+    /// since the previous query (fast tumbling) is answered directly. No allocation.
+    pub fn brightest_in_cone_cached(
+        &self,
+        cache: &mut ConeCache,
+        centre_n: &Vector3<f64>,
+        radius_rad: f64,
+        vmag_limit: f64,
+        out: &mut [usize],
+    ) -> usize {
+        let radius = clamp_radius(radius_rad);
+        let c = [centre_n.x, centre_n.y, centre_n.z];
+        let cap = out.len().min(TopK::MAX);
+        let prev = cache.prev.replace(c);
+        // Not unit (the index's own precondition) or not finite, more of the sky than a
+        // hemisphere, or moving fast: the direct query.
+        let n2 = dot(&c, &c);
+        let cos_slack = CONE_CACHE_SLACK_COS;
+        let slow = prev.is_some_and(|p| dot(&p, &c) >= cos_slack);
+        if !((n2 - 1.0).abs() <= 1e-12 && radius < std::f64::consts::FRAC_PI_2 && !vmag_limit.is_nan() && slow)
+            || cap == 0
+        {
+            return self.brightest_in_cone(centre_n, radius_rad, vmag_limit, out);
+        }
+        let key = (self.stars.len(), self.fingerprint);
+        let fits = cache.valid
+            && cache.key == key
+            && cache.radius.to_bits() == radius.to_bits()
+            && cache.vmag_limit.to_bits() == vmag_limit.to_bits()
+            && dot(&cache.centre, &c) >= cos_slack;
+        if !fits {
+            let wide = radius + CONE_CACHE_SLACK_RAD + CONE_CACHE_MARGIN_RAD;
+            let mut list = [0usize; CONE_CACHE_LEN];
+            let n = self.index.brightest(centre_n, wide, vmag_limit, &mut list);
+            *cache = ConeCache {
+                valid: true,
+                key,
+                centre: c,
+                radius,
+                vmag_limit,
+                n,
+                stars: list.map(|k| k as u32),
+                prev: Some(c),
+            };
+        }
+        let cos_r = radius.cos();
+        let mut n = 0;
+        for &k in &cache.stars[..cache.n] {
+            let v = &self.stars[k as usize].v_n;
+            if dot(&[v.x, v.y, v.z], &c) >= cos_r {
+                out[n] = k as usize;
+                n += 1;
+                if n == cap {
+                    return n;
+                }
+            }
+        }
+        if cache.n == CONE_CACHE_LEN {
+            // the list was cut: stars beyond it may belong
+            return self.brightest_in_cone(centre_n, radius_rad, vmag_limit, out);
+        }
+        n
+    }
+
     /// Same as [`Catalogue::brightest_in_cone`] by scanning every star (tests and benchmarks only).
     pub fn brightest_in_cone_brute_force(
         &self,
@@ -333,6 +411,59 @@ impl Catalogue {
         }
         top.write(out)
     }
+}
+
+/// How far the centre of a cached query may move from the centre the [`ConeCache`] was built
+/// around, and how much wider than the query the cached cone is [rad] (2°: ten 5 Hz updates at
+/// 0.2°/s, the end of detumbling, between rebuilds).
+pub const CONE_CACHE_SLACK_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
+/// cos([`CONE_CACHE_SLACK_RAD`]).
+const CONE_CACHE_SLACK_COS: f64 = 0.999_390_827_019_095_8;
+/// Added to the cached cone's radius: covers the rounding of the two angle tests (≈1e-15 rad).
+const CONE_CACHE_MARGIN_RAD: f64 = 1e-9;
+/// Stars a [`ConeCache`] keeps (the brightest of the wide cone; a 30° query needs 4).
+pub const CONE_CACHE_LEN: usize = TopK::MAX;
+
+/// The state of [`Catalogue::brightest_in_cone_cached`]: the brightest stars around an earlier
+/// centre, and the previous centre. A pure cache: results never depend on it.
+#[derive(Clone, Debug, Default)]
+pub struct ConeCache {
+    valid: bool,
+    key: (usize, u64),
+    centre: [f64; 3],
+    radius: f64,
+    vmag_limit: f64,
+    /// Stars kept (`CONE_CACHE_LEN` when the wide cone holds more).
+    n: usize,
+    /// Their indices, in (V, id) order.
+    stars: [u32; CONE_CACHE_LEN],
+    prev: Option<[f64; 3]>,
+}
+
+/// The dot product in the order the sky index uses, so that the cached and the indexed query
+/// take the same decision for every star.
+#[inline(always)]
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// FNV-1a over each star's id, V and unit vector.
+fn fingerprint(stars: &[Star]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for s in stars {
+        eat(s.id as u64);
+        eat(s.vmag.to_bits());
+        eat(s.v_n.x.to_bits());
+        eat(s.v_n.y.to_bits());
+        eat(s.v_n.z.to_bits());
+    }
+    h
 }
 
 /// Cone radii are taken in [0, π] (NaN stays NaN and matches nothing).
@@ -629,6 +760,49 @@ mod tests {
         cat.cone_query(&s.v_n, 0.0, &mut a);
         cat.cone_query_brute_force(&s.v_n, 0.0, &mut b);
         assert_eq!(a, b);
+    }
+
+    /// Truth: brute force. The cached query along boresight paths that drift slowly (0.05° per
+    /// query: a rebuild every ~40 queries), wander (1°: every other query), jump (10°: direct
+    /// queries) and sit still, with the radius (up to 1.2 rad, so that the cut list runs out
+    /// sometimes) and the limit changing now and then, gives exactly the same stars in the same
+    /// order; and a catalogue of the same size with other stars is not served from the cache of
+    /// the first.
+    #[test]
+    fn cached_brightest_in_cone_equals_brute_force() {
+        assert_eq!(CONE_CACHE_SLACK_COS, CONE_CACHE_SLACK_RAD.cos());
+        let cat = catalogue();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut cache = ConeCache::default();
+        let mut c = random_unit(&mut rng);
+        let (mut r, mut limit) = (30f64.to_radians(), 6.0);
+        for k in 0..20000 {
+            let step = [0.05f64, 1.0, 10.0, 0.0][(k / 500) % 4].to_radians();
+            c = (c + random_unit(&mut rng) * step).normalize();
+            if k % 3000 == 2999 {
+                r = rng.random_range(0.0..1.2);
+                limit = rng.random_range(-1.0..7.0);
+            }
+            let (mut a, mut b) = ([0usize; 4], [0usize; 4]);
+            let na = cat.brightest_in_cone_cached(&mut cache, &c, r, limit, &mut a);
+            let nb = cat.brightest_in_cone_brute_force(&c, r, limit, &mut b);
+            assert_eq!((na, &a[..na]), (nb, &b[..nb]), "query {k}: cone {c:?} r {r} limit {limit}");
+        }
+        // same number of stars, other positions: a rebuild, not the old list
+        let mut entries: Vec<CatalogueEntry> = cat
+            .stars()
+            .iter()
+            .map(|s| CatalogueEntry { id: s.id, ra_rad: (s.ra_rad + 1.0) % std::f64::consts::TAU, dec_rad: -s.dec_rad, vmag: s.vmag })
+            .collect();
+        entries.sort_by_key(|e| e.id);
+        let other = Catalogue::new(entries, cat.vmag_limit(), 2000.0, "moved").unwrap();
+        let (mut a, mut b) = ([0usize; 4], [0usize; 4]);
+        let na = cat.brightest_in_cone_cached(&mut cache, &c, r, limit, &mut a);
+        let nb = other.brightest_in_cone_cached(&mut cache, &c, r, limit, &mut b);
+        let (mut ra, mut rb) = ([0usize; 4], [0usize; 4]);
+        assert_eq!(na, cat.brightest_in_cone_brute_force(&c, r, limit, &mut ra));
+        assert_eq!(nb, other.brightest_in_cone_brute_force(&c, r, limit, &mut rb));
+        assert_eq!((&a[..na], &b[..nb]), (&ra[..na], &rb[..nb]));
     }
 
     /// Truth: brute force (same key: V, then id). Random cones, limits and counts.

@@ -21,7 +21,7 @@ pub mod noise;
 pub mod sky_index;
 pub mod star_tracker;
 
-pub use catalogue::{Catalogue, Star, CATALOGUE_RESOURCE_NAME};
+pub use catalogue::{Catalogue, ConeCache, Star, CATALOGUE_RESOURCE_NAME};
 pub use magnetometer::{MagOutput, MagParams, Magnetometer};
 pub use star_tracker::{StarOutput, StarTracker, StarTrackerParams, MAX_STARS};
 
@@ -62,20 +62,24 @@ pub const INPUT_ROTATION_TOL: f64 = 1e-6;
 /// Checks the truth inputs: `A_BN` finite, orthonormal and proper (within
 /// [`INPUT_ROTATION_TOL`]), `b_B` finite. The message names the input, the value and the limit.
 pub fn check_inputs(a_bn: &Matrix3<f64>, b_b: &Vector3<f64>) -> Result<(), String> {
-    for r in 0..3 {
-        for c in 0..3 {
-            let v = a_bn[(r, c)];
-            if !v.is_finite() {
-                return Err(format!("input A_BN[{},{}] = {v} is not finite", r + 1, c + 1));
+    // every step: one pass over the 12 values; only a refusal looks for the first bad one
+    if !a_bn.as_slice().iter().chain(b_b.as_slice()).all(|x| x.is_finite()) {
+        for r in 0..3 {
+            for c in 0..3 {
+                let v = a_bn[(r, c)];
+                if !v.is_finite() {
+                    return Err(format!("input A_BN[{},{}] = {v} is not finite", r + 1, c + 1));
+                }
+            }
+        }
+        for i in 0..3 {
+            if !b_b[i].is_finite() {
+                return Err(format!("input b_B[{}] = {} is not finite", i + 1, b_b[i]));
             }
         }
     }
-    for i in 0..3 {
-        if !b_b[i].is_finite() {
-            return Err(format!("input b_B[{}] = {} is not finite", i + 1, b_b[i]));
-        }
-    }
-    let orth = adcs_core::attitude::orthonormality_error(a_bn);
+    // (the square root of the six-entry form: the same value to rounding, cheaper per step)
+    let orth = adcs_core::attitude::orthonormality_error_sq(a_bn).sqrt();
     let det = a_bn.determinant();
     if orth > INPUT_ROTATION_TOL || (det - 1.0).abs() > INPUT_ROTATION_TOL {
         return Err(format!(
@@ -181,7 +185,8 @@ impl Sensors {
     /// Takes every sample instant up to `t_to` not taken yet (normally those in
     /// `(t_from, t_to]`) with the given inputs, and holds the outputs in between.
     /// A `t_to` that is not finite takes nothing. Cost is proportional to the number of
-    /// sample instants; no allocation.
+    /// sample instants; no allocation (the star tracker's cone cache allocates once, at the
+    /// first update, which the initial sample takes).
     #[inline]
     pub fn advance(&mut self, _t_from: f64, t_to: f64, a_bn: &Matrix3<f64>, b_b_t: &Vector3<f64>) {
         self.mag.advance_to(t_to, b_b_t);

@@ -9,7 +9,7 @@
 //! A non-zero misalignment therefore both moves the FOV and rotates every reported vector
 //! by the mounting error, as a real mis-mounted tracker does.
 
-use crate::catalogue::Catalogue;
+use crate::catalogue::{Catalogue, ConeCache};
 use crate::clock::SampleClock;
 use crate::noise::{self, std_normal, Source};
 use crate::ParamError;
@@ -108,9 +108,11 @@ impl Default for StarOutput {
     }
 }
 
-/// How the FOV stars are found: the sky index (normal use) or a scan (tests, benchmark).
+/// How the FOV stars are found: through the tracker's cone cache over the sky index (the
+/// timed updates), the sky index alone, or a scan (tests, benchmark). All three give the same stars.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
+    Cached,
     Indexed,
     BruteForce,
 }
@@ -144,6 +146,10 @@ pub struct StarTracker {
     clock: SampleClock,
     rng: ChaCha8Rng,
     out: StarOutput,
+    /// The stars around the last boresight ([`Catalogue::brightest_in_cone_cached`]); a pure
+    /// cache, not part of the state.
+    #[serde(skip)]
+    cone_cache: ConeCache,
 }
 
 impl StarTracker {
@@ -155,6 +161,7 @@ impl StarTracker {
             rng: noise::stream(seed, Source::StarTrackerNoise),
             out: StarOutput::default(),
             params,
+            cone_cache: ConeCache::default(),
         })
     }
 
@@ -181,7 +188,7 @@ impl StarTracker {
     #[inline]
     pub fn advance_to(&mut self, t: f64, a_bn: &Matrix3<f64>, catalogue: &Catalogue) {
         while self.clock.take_due(t).is_some() {
-            self.measure(a_bn, catalogue, Selection::Indexed);
+            self.measure(a_bn, catalogue, Selection::Cached);
         }
     }
 
@@ -196,6 +203,13 @@ impl StarTracker {
         let mut picked = [0usize; MAX_STARS];
         let half_fov = 0.5 * p.fov_rad;
         let n = match selection {
+            Selection::Cached => catalogue.brightest_in_cone_cached(
+                &mut self.cone_cache,
+                &boresight_n,
+                half_fov,
+                p.vmag_limit,
+                &mut picked,
+            ),
             Selection::Indexed => catalogue.brightest_in_cone(&boresight_n, half_fov, p.vmag_limit, &mut picked),
             Selection::BruteForce => {
                 catalogue.brightest_in_cone_brute_force(&boresight_n, half_fov, p.vmag_limit, &mut picked)
