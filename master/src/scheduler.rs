@@ -128,6 +128,17 @@ pub struct Link {
     pub boolean: Transfer<bool>,
 }
 
+/// `ticks · tick_ns` [ns] as the nearest double: from u64 arithmetic when the product fits
+/// (u64 → f64 rounds the same integer the same way as u128 → f64, which is a software routine
+/// on x86-64, called several times per base step), else from u128.
+#[inline]
+fn ticks_ns_f64(ticks: u64, tick_ns: u64) -> f64 {
+    match ticks.checked_mul(tick_ns) {
+        Some(ns) => ns as f64,
+        None => (ticks as u128 * tick_ns as u128) as f64,
+    }
+}
+
 /// The fixed plan of a run: ticks, periods, order, links.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
@@ -147,7 +158,7 @@ pub struct Schedule {
 impl Schedule {
     /// t(m) = start + m · tick_ns / 1e9, from the integer product.
     pub fn time_s(&self, tick: u64) -> f64 {
-        self.start_s + ((tick as u128 * self.tick_ns as u128) as f64) / 1e9
+        self.start_s + ticks_ns_f64(tick, self.tick_ns) / 1e9
     }
 
     pub fn tick_s(&self) -> f64 {
@@ -349,7 +360,7 @@ impl Scheduler {
             }
             let m0 = self.last_end[u];
             let t0 = self.schedule.time_s(m0);
-            let h = ((m - m0) as u128 * self.schedule.tick_ns as u128) as f64 / 1e9;
+            let h = ticks_ns_f64(m - m0, self.schedule.tick_ns) / 1e9;
             units[u].do_step(t0, h).map_err(|e| self.err(units, u, m0, e))?;
             self.last_end[u] = m;
         }
@@ -387,6 +398,16 @@ impl Scheduler {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Truth: the u128 product cast directly. The u64 path gives the same double, including
+    /// products above 2⁵³ (rounded) and beyond u64 (the u128 path).
+    #[test]
+    fn tick_products_round_like_u128() {
+        let cases = [(0u64, 100_000_000u64), (170_300, 100_000_000), (1 << 40, 1_000_000_007), (u64::MAX / 3, 7), (u64::MAX, 3)];
+        for (m, ns) in cases.into_iter().chain((0..2000).map(|k| (k * 9_007_199 + 12_345, 100_000_000_003 + k))) {
+            assert_eq!(ticks_ns_f64(m, ns).to_bits(), ((m as u128 * ns as u128) as f64).to_bits(), "{m} × {ns}");
+        }
+    }
     use std::cell::RefCell;
     use std::collections::BTreeMap;
     use std::rc::Rc;
