@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{c721f6bc-d695-507e-8479-1673b2f4888e}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{4c8f75e8-6062-553d-88d3-9b06b10d48aa}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_gnc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -527,75 +527,83 @@
       <Real start="0.0001" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="pointing_unload_h" valueReference="116" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.3" unit="N.m.s" min="0"/>
+    <ScalarVariable name="slew_angle" valueReference="116" description="POINTING slews (allocation weight alloc_slew_weight) from an attitude error above this until it is below half of it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.17453292519943295" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="orbit_a" valueReference="117" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
+    <ScalarVariable name="alloc_slew_weight" valueReference="117" description="Allocation weight of the unloading wish during the slew (large: the plain scheme, the wheel does not gather momentum)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1000000" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="orbit_i" valueReference="118" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="pointing_unload_h" valueReference="118" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="field_model" valueReference="119" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="0" max="1"/>
+    <ScalarVariable name="orbit_a" valueReference="119" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="field_g10" valueReference="120" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-29404.8" unit="nT"/>
+    <ScalarVariable name="orbit_i" valueReference="120" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="field_g11" valueReference="121" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1450.9" unit="nT"/>
+    <ScalarVariable name="field_model" valueReference="121" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="field_h11" valueReference="122" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4652.5" unit="nT"/>
+    <ScalarVariable name="field_g10" valueReference="122" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-29404.8" unit="nT"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="st_sigma" valueReference="123" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
+    <ScalarVariable name="field_g11" valueReference="123" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1450.9" unit="nT"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="mag_sigma" valueReference="124" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
+    <ScalarVariable name="field_h11" valueReference="124" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4652.5" unit="nT"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="mekf_use_mag" valueReference="125" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="st_sigma" valueReference="125" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="mekf_q_att" valueReference="126" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-14" unit="1" min="0"/>
+    <ScalarVariable name="mag_sigma" valueReference="126" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="mekf_q_rate" valueReference="127" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-13" unit="1" min="0"/>
-    </ScalarVariable>
-    <!-- index 129 -->
-    <ScalarVariable name="mekf_p0_att" valueReference="128" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
-    </ScalarVariable>
-    <!-- index 130 -->
-    <ScalarVariable name="mekf_p0_rate" valueReference="129" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
-    </ScalarVariable>
-    <!-- index 131 -->
-    <ScalarVariable name="mekf_gravity_gradient" valueReference="130" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_use_mag" valueReference="127" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="mekf_q_att" valueReference="128" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-14" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="mekf_q_rate" valueReference="129" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-13" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="mekf_p0_att" valueReference="130" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
+    </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="mekf_converged_att" valueReference="131" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
+    <ScalarVariable name="mekf_p0_rate" valueReference="131" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="mekf_converged_rate" valueReference="132" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="mekf_gravity_gradient" valueReference="132" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="mekf_reinit_angle" valueReference="133" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_converged_att" valueReference="133" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="mekf_converged_rate" valueReference="134" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="mekf_reinit_angle" valueReference="135" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -150,6 +150,8 @@ pub struct Gnc {
     /// POINTING is dumping the momentum before the slew (`pointing_unload_h`), since this time.
     dump_active: bool,
     dump_start_s: f64,
+    /// POINTING is slewing (`slew_angle`): the allocation uses `alloc_slew_weight`.
+    slewing: bool,
     outputs: GncOutputs,
     events: Vec<String>,
     /// Input problems since the last `take_warnings` (each logged once per occurrence).
@@ -217,6 +219,7 @@ impl Gnc {
             qm_disagree_count: 0,
             dump_active: false,
             dump_start_s: 0.0,
+            slewing: false,
             outputs,
             events: Vec::new(),
             warning_events: Vec::new(),
@@ -383,23 +386,27 @@ impl Gnc {
             self.events.push(reason);
             self.dump_active = false;
             if self.modes.mode == Mode::Pointing {
-                let dh_w = (self.h_rw_nms - self.params.unload_h_target_nms).abs();
+                // the wheel's momentum beyond what it may keep at the target decides
+                let dh_w = (self.h_rw_nms - self.params.unload_h_target_nms - self.momentum_to_dump().1).abs();
                 if dh_w > self.params.pointing_unload_h_nms
                     && self.params.pointing_unload_h_nms < self.params.rw_h_max_nms
                 {
                     self.dump_active = true;
                     self.dump_start_s = t;
                     self.events.push(format!(
-                        "t = {t:.3} s: POINTING: wheel momentum |h_rw - unload_h_target| = {dh_w:.3} N m s > pointing_unload_h \
-                         {:.3} N m s: dumping the momentum of body + wheel ({:.3} N m s) before the slew",
+                        "t = {t:.3} s: POINTING: wheel momentum to dump |h_rw - unload_h_target - kept| = {dh_w:.3} N m s > pointing_unload_h \
+                         {:.3} N m s (h_rw = {:.3} N m s, kept along the target's Z {:.3} N m s): dumping the momentum of body + wheel \
+                         ({:.3} N m s) before the slew",
                         self.params.pointing_unload_h_nms,
-                        self.momentum_error_nms()
+                        self.h_rw_nms,
+                        self.momentum_to_dump().1,
+                        self.momentum_to_dump().0.norm()
                     ));
                 }
             }
         }
         if self.dump_active && self.modes.mode == Mode::Pointing {
-            let dh = self.momentum_error_nms();
+            let dh = self.momentum_to_dump().0.norm();
             let limit_s = DUMP_MAX_ORBITS * bdot::orbit_period_s(self.params.orbit_a_m);
             if dh <= self.params.pointing_unload_h_nms {
                 self.dump_active = false;
@@ -567,11 +574,10 @@ impl Gnc {
             }
             Mode::Pointing if self.dump_active && self.mekf.initialised => {
                 let p = &self.params;
-                let a = pointing::dump_momentum(
-                    &self.mekf.omega_bn_b,
-                    &p.inertia_b_kg_m2,
+                let a = pointing::dump_momentum_vector(
+                    &self.momentum_to_dump().0,
+                    self.mekf.omega_bn_b.z,
                     self.h_rw_nms,
-                    p.unload_h_target_nms,
                     p.unload_gain_1_s,
                     p.kd.z,
                     field.as_ref(),
@@ -590,6 +596,18 @@ impl Gnc {
                     let p = &self.params;
                     let a_est = self.mekf.a_bn();
                     let theta = pointing::attitude_error(&a_est, &p.a_target_bn);
+                    // slew with hysteresis: above slew_angle until below half of it
+                    let err = theta.norm();
+                    let slewing = if self.slewing { err > 0.5 * p.slew_angle_rad } else { err > p.slew_angle_rad };
+                    if slewing != self.slewing {
+                        self.events.push(if slewing {
+                            format!("t = {t:.3} s: POINTING: slew starts, attitude error {:.3} deg > slew_angle {:.3} deg", err.to_degrees(), p.slew_angle_rad.to_degrees())
+                        } else {
+                            format!("t = {t:.3} s: POINTING: slew ends, attitude error {:.3} deg < slew_angle / 2 = {:.3} deg", err.to_degrees(), 0.5 * p.slew_angle_rad.to_degrees())
+                        });
+                        self.slewing = slewing;
+                    }
+                    let mu = if slewing { p.alloc_slew_weight } else { p.alloc_wheel_weight };
                     let mut tau = pointing::pd_torque(
                         &theta,
                         &self.mekf.omega_bn_b,
@@ -609,11 +627,12 @@ impl Gnc {
                         tau += w.cross(&(p.inertia_b_kg_m2 * w + self.h_rw_nms * Vector3::z()));
                     }
                     tau_demand = tau;
-                    let tau_u = p.unload_gain_1_s * (self.h_rw_nms - p.unload_h_target_nms);
+                    // unloading of what the wheel need not keep (see `momentum_to_dump`)
+                    let tau_u = p.unload_gain_1_s * (self.h_rw_nms - p.unload_h_target_nms - self.momentum_to_dump().1);
                     let a = pointing::allocate(
                         &tau,
                         tau_u,
-                        p.alloc_wheel_weight,
+                        mu,
                         field.as_ref(),
                         self.h_rw_nms,
                         &lim,
@@ -633,16 +652,25 @@ impl Gnc {
         };
     }
 
-    /// ‖Jω_est + (h_rw − unload_h_target)ẑ‖, the momentum the pointing has to get rid of [N m s].
-    fn momentum_error_nms(&self) -> f64 {
-        let w = if self.mekf.initialised {
-            self.mekf.omega_bn_b
-        } else {
-            Vector3::zeros()
-        };
-        (self.params.inertia_b_kg_m2 * w
-            + (self.h_rw_nms - self.params.unload_h_target_nms) * Vector3::z())
-        .norm()
+    /// The momentum of body + wheel that POINTING has to dump (body axes) [N m s], and the
+    /// wheel momentum it keeps [N m s]. ΔH = Jω_est + (h_rw − unload_h_target)ẑ; at the target,
+    /// at rest, the wheel holds the component of ΔH along the target's Z axis ẑ_T, so only the
+    /// rest must leave through the magnetorquers. The wheel keeps k = f·clamp(ΔH·ẑ_T,
+    /// ±detumble_wheel_h_max) with f = clamp(5 ẑ_B·ẑ_T, 0, 1): only when the body's Z axis is in
+    /// the target's hemisphere (a body at rest holds ΔH along its own Z, so the dump then turns
+    /// it towards +ẑ_T, not −ẑ_T). Returns (ΔH − k ẑ_T, k (ẑ_T)_z).
+    fn momentum_to_dump(&self) -> (Vector3<f64>, f64) {
+        let p = &self.params;
+        let w = if self.mekf.initialised { self.mekf.omega_bn_b } else { Vector3::zeros() };
+        let dh = p.inertia_b_kg_m2 * w + (self.h_rw_nms - p.unload_h_target_nms) * Vector3::z();
+        if !self.mekf.initialised {
+            return (dh, 0.0);
+        }
+        // ẑ_T in body axes: A_BN A_TNᵀ e₃
+        let z_t = self.mekf.a_bn() * p.a_target_bn.transpose().column(2);
+        let f = (5.0 * z_t.z).clamp(0.0, 1.0);
+        let keep = f * dh.dot(&z_t).clamp(-p.detumble_wheel_h_max_nms, p.detumble_wheel_h_max_nms);
+        (dh - keep * z_t, keep * z_t.z)
     }
 
     fn fill_outputs(&mut self) {
@@ -664,5 +692,46 @@ impl Gnc {
         }
         o.bdot_gain_nms = self.bdot_gain_nms;
         o.momentum_dump = self.dump_active && self.modes.mode == Mode::Pointing;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gnc_at(q: Quat, h_rw: f64) -> Gnc {
+        let mut g = Gnc::new(GncParams::default()).unwrap();
+        g.mekf.initialised = true;
+        g.mekf.q_bn = q;
+        g.mekf.omega_bn_b = Vector3::zeros();
+        g.h_rw_nms = h_rw;
+        g
+    }
+
+    /// Truth: at rest at the target (A_BN = A_target = I) the wheel's momentum is along ẑ_T, so
+    /// it is kept (up to detumble_wheel_h_max = 2.5 N m s) and nothing is to dump; with the body
+    /// upside down (ẑ_B·ẑ_T = −1) nothing is kept. Always dump + keep·ẑ_T = ΔH (1e-12).
+    #[test]
+    fn momentum_to_dump_keeps_what_the_wheel_holds_at_the_target() {
+        let g = gnc_at(Quat::identity(), 2.0);
+        let (dump, keep) = g.momentum_to_dump();
+        assert!(dump.norm() < 1e-12 && (keep - 2.0).abs() < 1e-12, "{dump:?} {keep}");
+        let g = gnc_at(Quat::identity(), -3.0);
+        let (dump, keep) = g.momentum_to_dump();
+        assert!((dump - Vector3::new(0.0, 0.0, -0.5)).norm() < 1e-12 && (keep + 2.5).abs() < 1e-12);
+        // 180° about X: ẑ_B = −ẑ_T
+        let g = gnc_at(Quat(nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0)), 2.0);
+        let (dump, keep) = g.momentum_to_dump();
+        assert!((dump - Vector3::new(0.0, 0.0, 2.0)).norm() < 1e-12 && keep == 0.0);
+        // 60° about X, body rate: part kept along ẑ_T, the sum is ΔH
+        let half = 30f64.to_radians();
+        let mut g = gnc_at(Quat(nalgebra::Vector4::new(half.sin(), 0.0, 0.0, half.cos())), 1.0);
+        g.mekf.omega_bn_b = Vector3::new(1e-3, -2e-3, 5e-4);
+        let (dump, keep) = g.momentum_to_dump();
+        let dh = g.params.inertia_b_kg_m2 * g.mekf.omega_bn_b + Vector3::new(0.0, 0.0, 1.0);
+        let z_t = g.mekf.a_bn() * Vector3::z();
+        assert!(keep.abs() > 0.1);
+        assert!((dump + keep / z_t.z * z_t - dh).norm() < 1e-12);
+        assert!(dump.dot(&z_t).abs() < 1e-12);
     }
 }

@@ -63,6 +63,13 @@ pub struct GncParams {
     /// `alloc_wheel_weight` — μ of the allocation: weight of the unloading wish against exact
     /// body torque (see `pointing::allocate`); a large value gives the plain scheme [1].
     pub alloc_wheel_weight: f64,
+    /// `slew_angle` — POINTING slews (allocation weight `alloc_slew_weight`) while the attitude
+    /// error exceeds this; it enters the slew above it and leaves below half of it [rad].
+    pub slew_angle_rad: f64,
+    /// `alloc_slew_weight` — μ of the allocation during the slew: large (the plain scheme, the
+    /// wheel takes Z and unloads) so that the wheel does not gather momentum while the body
+    /// turns [1].
+    pub alloc_slew_weight: f64,
     /// `ff_gyroscopic` — add ω × (Jω + h ẑ) to the POINTING torque demand.
     pub ff_gyroscopic: bool,
     /// `unload_h_target` — wheel momentum the unloading drives to [N m s].
@@ -125,6 +132,8 @@ impl Default for GncParams {
             unload_gain_1_s: 2e-3,
             unload_h_target_nms: 0.0,
             alloc_wheel_weight: 1e-4,
+            slew_angle_rad: 10f64.to_radians(),
+            alloc_slew_weight: 1e6,
             pointing_unload_h_nms: 0.3,
             ff_gyroscopic: true,
             orbit_a_m: 6878e3,
@@ -291,6 +300,8 @@ impl GncParams {
         }
         non_negative("unload_gain", self.unload_gain_1_s, "1/s")?;
         positive("alloc_wheel_weight", self.alloc_wheel_weight, "")?;
+        positive("alloc_slew_weight", self.alloc_slew_weight, "")?;
+        non_negative("slew_angle", self.slew_angle_rad, "rad")?;
         positive("pointing_unload_h", self.pointing_unload_h_nms, "N m s")?;
         if !(self.unload_h_target_nms.is_finite()
             && self.unload_h_target_nms.abs() < 0.5 * self.rw_h_max_nms)

@@ -18,16 +18,21 @@
 //! beyond rw_h_max.
 
 use crate::bdot::saturate_keep_direction;
-use adcs_core::attitude::small_angle_vector;
+use adcs_core::attitude::rotation_vector_of;
 use adcs_core::constants::MU_EARTH_M3_S2;
 use nalgebra::{Matrix3, Vector3};
 
-/// θ, the small-angle vector of A_err = A_est A_targetᵀ [rad].
+/// θ, the rotation vector of A_err = A_est A_targetᵀ [rad] (‖θ‖ ≤ π, the principal angle):
+/// the small-angle vector for small errors, and unlike it (sin‖θ‖ θ̂) not shrinking again
+/// towards 180°, where a slew must start fastest.
 pub fn attitude_error(a_bn_est: &Matrix3<f64>, a_target_bn: &Matrix3<f64>) -> Vector3<f64> {
-    small_angle_vector(&(a_bn_est * a_target_bn.transpose()))
+    rotation_vector_of(&(a_bn_est * a_target_bn.transpose()))
 }
 
-/// PD torque with the slew-rate limit described above [N m].
+/// PD torque with the slew-rate limit described above [N m]: inside the limit τ = −kp∘θ − kd∘ω;
+/// beyond it τ = −kd∘(ω − ω_c) with ω_c = −(kp/kd)∘θ scaled down as a whole until every
+/// |ω_c,i| ≤ `rate_limit`ᵢ, so that the slew keeps the direction of the unsaturated command
+/// (near the eigenaxis) instead of clipping each axis on its own.
 pub fn pd_torque(
     theta: &Vector3<f64>,
     omega: &Vector3<f64>,
@@ -35,14 +40,14 @@ pub fn pd_torque(
     kd: &Vector3<f64>,
     rate_limit: &Vector3<f64>,
 ) -> Vector3<f64> {
-    Vector3::from_fn(|i, _| {
-        let w_c = -(kp[i] / kd[i] * theta[i]).clamp(-rate_limit[i], rate_limit[i]);
-        if (kp[i] / kd[i] * theta[i]).abs() <= rate_limit[i] {
-            -kp[i] * theta[i] - kd[i] * omega[i]
-        } else {
-            -kd[i] * (omega[i] - w_c)
-        }
-    })
+    let w_pd = Vector3::from_fn(|i, _| -kp[i] / kd[i] * theta[i]);
+    let over = (0..3).map(|i| w_pd[i].abs() / rate_limit[i]).fold(0.0, f64::max);
+    if over <= 1.0 {
+        Vector3::from_fn(|i, _| -kp[i] * theta[i] - kd[i] * omega[i])
+    } else {
+        let w_c = w_pd / over;
+        Vector3::from_fn(|i, _| -kd[i] * (omega[i] - w_c[i]))
+    }
 }
 
 /// Gravity-gradient torque 3μ/r³ r̂_B × (J r̂_B) [N m].
@@ -164,6 +169,20 @@ pub fn dump_momentum(
     lim: &ActuatorLimits,
 ) -> Allocation {
     let dh = inertia * omega + (h_rw - h_target) * Vector3::z();
+    dump_momentum_vector(&dh, omega.z, h_rw, k_u, k_z, b_b_t, lim)
+}
+
+/// [`dump_momentum`] for a given momentum error `dh` (body axes) [N m s]: m = k_u (ΔH × b)/‖b‖²
+/// (saturated keeping the direction), wheel ḣ = (m × b)_z + k_z ω_z.
+pub fn dump_momentum_vector(
+    dh: &Vector3<f64>,
+    omega_z: f64,
+    h_rw: f64,
+    k_u: f64,
+    k_z: f64,
+    b_b_t: Option<&Vector3<f64>>,
+    lim: &ActuatorLimits,
+) -> Allocation {
     let (m, tau_mtq) = match b_b_t {
         Some(b) if b.norm_squared() > 0.0 && b.iter().all(|x| x.is_finite()) => {
             let m =
@@ -172,7 +191,7 @@ pub fn dump_momentum(
         }
         _ => (Vector3::zeros(), Vector3::zeros()),
     };
-    let rw = limit_wheel_torque(tau_mtq.z + k_z * omega.z, h_rw, lim);
+    let rw = limit_wheel_torque(tau_mtq.z + k_z * omega_z, h_rw, lim);
     Allocation {
         m_cmd_b_am2: m,
         rw_torque_cmd_nm: rw,
@@ -222,6 +241,40 @@ mod tests {
             &lim,
         );
         assert!(tau.x.abs() < 1e-15);
+    }
+
+    /// Truth: beyond the rate limit the command ω_c = −(kp/kd)∘θ is scaled as a whole: with
+    /// ω = ω_c the torque is zero (1e-15), ω_c keeps the direction of the unsaturated command
+    /// (1e-12) and no axis exceeds its limit.
+    #[test]
+    fn slew_rate_command_keeps_its_direction() {
+        let kp = Vector3::new(0.04, 0.04, 0.16);
+        let kd = Vector3::new(3.3, 3.3, 6.0);
+        let lim = Vector3::new(1e-3, 1e-3, 5e-3);
+        for i in 0..50 {
+            let f = i as f64;
+            let theta = Vector3::new((0.3 * f).sin(), (0.7 * f).cos(), (1.1 * f).sin()) * 2.0;
+            let w_pd = Vector3::from_fn(|k, _| -kp[k] / kd[k] * theta[k]);
+            let scale = (0..3).map(|k| w_pd[k].abs() / lim[k]).fold(0.0, f64::max);
+            assert!(scale > 1.0);
+            let w_c = w_pd / scale;
+            assert!((0..3).all(|k| w_c[k].abs() <= lim[k] * (1.0 + 1e-12)));
+            assert!(pd_torque(&theta, &w_c, &kp, &kd, &lim).amax() < 1e-15);
+            // torque at rest along kd∘ω_c, i.e. the unsaturated direction per axis
+            let tau = pd_torque(&theta, &Vector3::zeros(), &kp, &kd, &lim);
+            let expect = Vector3::from_fn(|k, _| kd[k] * w_c[k]);
+            assert!((tau - expect).norm() <= 1e-12 * expect.norm());
+        }
+    }
+
+    /// Truth: the rotation vector does not shrink towards 180° (the small-angle vector, sin θ θ̂,
+    /// would): at 179° about a unit axis the error is 179° about that axis (1e-9 rad).
+    #[test]
+    fn attitude_error_is_the_rotation_vector() {
+        let axis = Vector3::new(0.48, -0.6, 0.64);
+        let phi = axis * 179f64.to_radians();
+        let a_est = dcm_from_rotation_vector(&phi);
+        assert!((attitude_error(&a_est, &Matrix3::identity()) - phi).norm() < 1e-9);
     }
 
     /// Truth: m ⟂ b (m = b × τ/‖b‖²), the body feels τ_z about Z (m×b)_z − ḣ = τ_z, and the

@@ -61,6 +61,36 @@ pub fn small_angle_vector(a_err: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
+/// Rotation vector φ (‖φ‖ ≤ π) of a rotation matrix `a = exp(−[φ×])`, the inverse of
+/// [`dcm_from_rotation_vector`]; for small angles it is [`small_angle_vector`] (which gives
+/// sin‖φ‖ φ̂ and so vanishes again towards 180°). Near π the axis comes from the symmetric part,
+/// (A + Aᵀ)/2 − cos φ I = (1 − cos φ) φ̂φ̂ᵀ, with the sign of the skew part.
+pub fn rotation_vector_of(a: &Matrix3<f64>) -> Vector3<f64> {
+    let v = small_angle_vector(a);
+    let s = v.norm();
+    let c = 0.5 * (a.trace() - 1.0);
+    let angle = s.atan2(c);
+    if angle < 1e-6 {
+        // φ/sin φ = 1 + φ²/6: below 1e-12 relative
+        return v;
+    }
+    if c > -0.5 {
+        return v * (angle / s);
+    }
+    let m = 0.5 * (a + a.transpose()) - c * Matrix3::identity();
+    let k = (0..3).max_by(|&i, &j| m[(i, i)].total_cmp(&m[(j, j)])).unwrap_or(0);
+    let mut axis = m.column(k).into_owned();
+    let n = axis.norm();
+    if !(n > 0.0) {
+        return v * (angle / s.max(f64::MIN_POSITIVE));
+    }
+    axis /= n;
+    if axis.dot(&v) < 0.0 {
+        axis = -axis;
+    }
+    axis * angle
+}
+
 /// DCM of a rotation by the rotation vector `phi` in the passive (frame) sense used for
 /// `A_BN`: `A = exp(−[φ×])` (Rodrigues). For small φ, `A ≈ I − [φ×]`.
 pub fn dcm_from_rotation_vector(phi: &Vector3<f64>) -> Matrix3<f64> {
@@ -91,6 +121,24 @@ mod tests {
                 assert!((x - y).abs() <= 1e-15 + 1e-12 * y, "{x:e} vs {y:e}");
             }
         }
+    }
+
+    /// Truth: Rodrigues' formula (`dcm_from_rotation_vector`) is inverted, to 1e-12 rad, for
+    /// angles from 1e-9 to π − 1e-9 about random axes (including the branch near π).
+    #[test]
+    fn rotation_vector_inverts_rodrigues() {
+        for i in 0..400 {
+            let f = i as f64;
+            let axis = Vector3::new((0.37 * f).sin(), (0.71 * f).cos(), (1.3 * f + 0.2).sin()).normalize();
+            let angle = [1e-9, 1e-4, 0.3, 1.5, 2.2, 3.0, std::f64::consts::PI - 1e-6, std::f64::consts::PI - 1e-9][i % 8];
+            let phi = axis * angle;
+            let back = rotation_vector_of(&dcm_from_rotation_vector(&phi));
+            assert!((back - phi).norm() < 1e-12 + 1e-9 * (angle > 3.1) as u8 as f64, "{phi:?} -> {back:?}");
+        }
+        // exactly π: either sign of the axis is the same rotation
+        let phi = Vector3::new(0.0, 0.6, 0.8) * std::f64::consts::PI;
+        let back = rotation_vector_of(&dcm_from_rotation_vector(&phi));
+        assert!((back - phi).norm() < 1e-7 || (back + phi).norm() < 1e-7, "{back:?}");
     }
 
     /// Truth: a rotation by θ about a unit axis has principal angle θ (definition).
