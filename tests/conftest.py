@@ -169,6 +169,17 @@ def repoint_log_proxy():
     addLoggerProxy(ctypes.byref(cb))
 
 
+@pytest.fixture(autouse=True)
+def _log_proxy_outlives_each_test():
+    """After every test, point fmpy's process-wide formatting proxy back at a logger that lives
+    as long as the process: a test that frees its instance without `Unit.free` (or builds its own
+    callbacks) would otherwise leave it calling a callback that is garbage once the test's objects
+    are collected, and a later FMU's message would crash the interpreter (seen once: a warning at
+    fmi2ExitInitializationMode in test_thousand_instantiate_free_cycles_do_not_grow_memory)."""
+    yield
+    repoint_log_proxy()
+
+
 def rss_bytes():
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
