@@ -656,7 +656,8 @@ def test_mode_switch_is_logged_with_its_reason(slow_run):
     convergence, at the switch time (t = ... s, to the printed 3 decimals)."""
     r = slow_run
     k_sw = int(np.flatnonzero(np.diff(r["mode"]) != 0)[0] + 1)
-    ev = [m for s, c, m in r["messages"] if c == "logEvents" and "POINTING" in m]
+    # the mode switches (the slew that may follow has its own "POINTING: slew starts" event)
+    ev = [m for s, c, m in r["messages"] if c == "logEvents" and "POINTING" in m and " -> " in m]
     assert len(ev) == 1, ev
     msg = ev[0]
     for word in ("DETUMBLE -> POINTING", "handover_rate", "handover_dwell", "MEKF converged"):
