@@ -36,7 +36,7 @@
 //!   on the upper triangle, mirrored. The stars are processed one after the other, each with its
 //!   reset, as before; the reset normalises δq ⊗ q once (δq's own normalisation is a scale).
 
-use adcs_core::attitude::skew;
+use adcs_core::attitude::{least_aligned_axis, skew};
 use adcs_core::constants::MU_EARTH_M3_S2;
 use adcs_core::quaternion::Quat;
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector4};
@@ -194,14 +194,7 @@ fn rotate(q: &Vector4<f64>, x: &Vector3<f64>) -> Vector3<f64> {
 /// the coordinate axis least aligned with `u`, t₂ = u × t₁ (not normalised: ‖t₁‖² ≥ ⅔‖u‖²).
 #[inline]
 fn tangent_pair(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let a = u.abs();
-    let helper = if a.x <= a.y && a.x <= a.z {
-        Vector3::x()
-    } else if a.y <= a.z {
-        Vector3::y()
-    } else {
-        Vector3::z()
-    };
+    let helper = least_aligned_axis(u);
     let t1 = helper.cross(u);
     let t2 = u.cross(&t1);
     (t1, t2)

@@ -13,7 +13,7 @@ use crate::catalogue::{Catalogue, ConeCache};
 use crate::clock::SampleClock;
 use crate::noise::{self, std_normal, Source};
 use crate::ParamError;
-use adcs_core::attitude::dcm_from_rotation_vector;
+use adcs_core::attitude::{dcm_from_rotation_vector, least_aligned_axis};
 use nalgebra::{Matrix3, Vector3};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -125,14 +125,7 @@ pub fn perturb_direction(s: &Vector3<f64>, sigma: f64, w1: f64, w2: f64) -> Vect
     if sigma == 0.0 {
         return *s;
     }
-    let a = s.abs();
-    let helper = if a.x <= a.y && a.x <= a.z {
-        Vector3::x()
-    } else if a.y <= a.z {
-        Vector3::y()
-    } else {
-        Vector3::z()
-    };
+    let helper = least_aligned_axis(s);
     let e1 = helper.cross(s).normalize();
     let e2 = s.cross(&e1);
     (s + sigma * (w1 * e1 + w2 * e2)).normalize()

@@ -61,6 +61,20 @@ pub fn small_angle_vector(a_err: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
+/// The coordinate axis least aligned with `u` (the smallest |uᵢ|, the first on ties): crossed
+/// with `u` it gives a vector orthogonal to `u` of norm ≥ √(2/3)‖u‖.
+#[inline]
+pub fn least_aligned_axis(u: &Vector3<f64>) -> Vector3<f64> {
+    let a = u.abs();
+    if a.x <= a.y && a.x <= a.z {
+        Vector3::x()
+    } else if a.y <= a.z {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    }
+}
+
 /// Rotation vector φ (‖φ‖ ≤ π) of a rotation matrix `a = exp(−[φ×])`, the inverse of
 /// [`dcm_from_rotation_vector`]; for small angles it is [`small_angle_vector`] (which gives
 /// sin‖φ‖ φ̂ and so vanishes again towards 180°). Near π the axis comes from the symmetric part,
