@@ -95,7 +95,7 @@ pub fn rotation_vector_of(a: &Matrix3<f64>) -> Vector3<f64> {
     let k = (0..3).max_by(|&i, &j| m[(i, i)].total_cmp(&m[(j, j)])).unwrap_or(0);
     let mut axis = m.column(k).into_owned();
     let n = axis.norm();
-    if !(n > 0.0) {
+    if n.is_nan() || n <= 0.0 {
         return v * (angle / s.max(f64::MIN_POSITIVE));
     }
     axis /= n;
