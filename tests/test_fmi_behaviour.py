@@ -340,7 +340,9 @@ def test_thousand_instantiate_free_cycles_do_not_grow_memory(unit):
     from conftest import unzipped
     from fmpy.fmi2 import FMU2Slave
 
-    md_guid = Unit(unit).md.guid
+    probe = Unit(unit)  # freed at once: its logger must not stay behind fmpy's log proxy
+    md_guid = probe.md.guid
+    probe.free()
 
     def cycle(n):
         s = FMU2Slave(guid=md_guid, unzipDirectory=unzipped(unit), modelIdentifier=unit, instanceName="m")
