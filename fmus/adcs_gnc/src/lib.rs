@@ -41,6 +41,8 @@ pub const MAG_MAX_AGE_S: f64 = 1.0;
 pub const MAG_MIN_T: f64 = 1e-7;
 /// The momentum dump before the slew stops after this many orbits even if incomplete.
 pub const DUMP_MAX_ORBITS: f64 = 2.0;
+/// The slew (`slew_angle`) ends once the attitude error is below this fraction of `slew_angle`.
+pub const SLEW_EXIT_FRACTION: f64 = 0.1;
 /// Star vectors whose norm differs from 1 by more than this are refused.
 pub const UNIT_TOL: f64 = 1e-3;
 
@@ -598,22 +600,23 @@ impl Gnc {
                     let theta = pointing::attitude_error(&a_est, &p.a_target_bn);
                     // slew with hysteresis: above slew_angle until below half of it
                     let err = theta.norm();
-                    let slewing = if self.slewing { err > 0.5 * p.slew_angle_rad } else { err > p.slew_angle_rad };
+                    let slewing = if self.slewing { err > SLEW_EXIT_FRACTION * p.slew_angle_rad } else { err > p.slew_angle_rad };
                     if slewing != self.slewing {
                         self.events.push(if slewing {
                             format!("t = {t:.3} s: POINTING: slew starts, attitude error {:.3} deg > slew_angle {:.3} deg", err.to_degrees(), p.slew_angle_rad.to_degrees())
                         } else {
-                            format!("t = {t:.3} s: POINTING: slew ends, attitude error {:.3} deg < slew_angle / 2 = {:.3} deg", err.to_degrees(), 0.5 * p.slew_angle_rad.to_degrees())
+                            format!("t = {t:.3} s: POINTING: slew ends, attitude error {:.3} deg < slew_angle · {SLEW_EXIT_FRACTION} = {:.3} deg", err.to_degrees(), SLEW_EXIT_FRACTION * p.slew_angle_rad.to_degrees())
                         });
                         self.slewing = slewing;
                     }
                     let mu = if slewing { p.alloc_slew_weight } else { p.alloc_wheel_weight };
-                    let mut tau = pointing::pd_torque(
+                    let mut tau = pointing::pd_torque_braking(
                         &theta,
                         &self.mekf.omega_bn_b,
                         &p.kp,
                         &p.kd,
                         &p.pointing_rate_limit_rad_s,
+                        &p.slew_accel_rad_s2,
                     );
                     if p.ff_gravity_gradient && self.r_n_valid {
                         tau -= pointing::gravity_gradient_torque(

@@ -37,6 +37,10 @@ pub struct GncParams {
     /// `pointing_rate_limit[1..3]` — slew-rate limit of the PD: the rate command
     /// −(kp/kd)∘θ is clipped to ± this (only when the error is large) [rad/s].
     pub pointing_rate_limit_rad_s: Vector3<f64>,
+    /// `slew_accel[1..3]` — the deceleration the PD's rate command plans with: |ω_c,i| ≤
+    /// √(2 aᵢ |θᵢ|), so that the slew can stop at the target (magnetorquers about X/Y, the
+    /// wheel about Z) [rad/s²].
+    pub slew_accel_rad_s2: Vector3<f64>,
     /// `ff_gravity_gradient` — feed forward the modelled gravity-gradient torque in POINTING.
     pub ff_gravity_gradient: bool,
     /// `handover_rate` — DETUMBLE → POINTING threshold on ‖ω_est‖ [rad/s].
@@ -64,11 +68,12 @@ pub struct GncParams {
     /// body torque (see `pointing::allocate`); a large value gives the plain scheme [1].
     pub alloc_wheel_weight: f64,
     /// `slew_angle` — POINTING slews (allocation weight `alloc_slew_weight`) while the attitude
-    /// error exceeds this; it enters the slew above it and leaves below half of it [rad].
+    /// error exceeds this; it enters the slew above it and leaves below a tenth of it
+    /// (`SLEW_EXIT_FRACTION`) [rad].
     pub slew_angle_rad: f64,
-    /// `alloc_slew_weight` — μ of the allocation during the slew: large (the plain scheme, the
-    /// wheel takes Z and unloads) so that the wheel does not gather momentum while the body
-    /// turns [1].
+    /// `alloc_slew_weight` — μ of the allocation during the slew: larger than
+    /// `alloc_wheel_weight`, so that the wheel does not gather momentum while the body turns,
+    /// and not so large that the torque along b̂ is lost altogether [1].
     pub alloc_slew_weight: f64,
     /// `ff_gyroscopic` — add ω × (Jω + h ẑ) to the POINTING torque demand.
     pub ff_gyroscopic: bool,
@@ -122,6 +127,7 @@ impl Default for GncParams {
             kp: Vector3::new(0.04, 0.04, 0.16),
             kd: Vector3::new(3.3, 3.3, 6.0),
             pointing_rate_limit_rad_s: Vector3::new(1e-3, 1e-3, 5e-3),
+            slew_accel_rad_s2: Vector3::new(3e-6, 3e-6, 1e-4),
             ff_gravity_gradient: true,
             handover_rate_rad_s: 5e-3,
             handover_dwell_s: 30.0,
@@ -133,7 +139,7 @@ impl Default for GncParams {
             unload_h_target_nms: 0.0,
             alloc_wheel_weight: 1e-4,
             slew_angle_rad: 10f64.to_radians(),
-            alloc_slew_weight: 1e6,
+            alloc_slew_weight: 1e-2,
             pointing_unload_h_nms: 0.3,
             ff_gyroscopic: true,
             orbit_a_m: 6878e3,
@@ -274,6 +280,7 @@ impl GncParams {
             &self.pointing_rate_limit_rad_s,
             "rad/s",
         )?;
+        positive_vec("slew_accel", &self.slew_accel_rad_s2, "rad/s2")?;
         positive("handover_rate", self.handover_rate_rad_s, "rad/s")?;
         non_negative("handover_dwell", self.handover_dwell_s, "s")?;
         positive("pointing_exit_rate", self.pointing_exit_rate_rad_s, "rad/s")?;

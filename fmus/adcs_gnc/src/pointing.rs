@@ -40,8 +40,29 @@ pub fn pd_torque(
     kd: &Vector3<f64>,
     rate_limit: &Vector3<f64>,
 ) -> Vector3<f64> {
+    pd_torque_braking(theta, omega, kp, kd, rate_limit, &Vector3::repeat(f64::INFINITY))
+}
+
+/// [`pd_torque`] whose rate command also respects a braking distance: each |ω_c,i| ≤
+/// √(2 aᵢ |θᵢ|), the rate from which the deceleration `accel`ᵢ [rad/s²] (what the actuators
+/// can give about that axis) stops the body at the target, scaled as a whole like the rate
+/// limit. Where the PD's own command (kp/kd)∘θ is below both (small errors) it is the PD.
+pub fn pd_torque_braking(
+    theta: &Vector3<f64>,
+    omega: &Vector3<f64>,
+    kp: &Vector3<f64>,
+    kd: &Vector3<f64>,
+    rate_limit: &Vector3<f64>,
+    accel: &Vector3<f64>,
+) -> Vector3<f64> {
     let w_pd = Vector3::from_fn(|i, _| -kp[i] / kd[i] * theta[i]);
-    let over = (0..3).map(|i| w_pd[i].abs() / rate_limit[i]).fold(0.0, f64::max);
+    let over = (0..3)
+        .map(|i| {
+            let braking = (2.0 * accel[i] * theta[i].abs()).sqrt();
+            w_pd[i].abs() / rate_limit[i].min(braking)
+        })
+        .filter(|x| !x.is_nan())
+        .fold(0.0, f64::max);
     if over <= 1.0 {
         Vector3::from_fn(|i, _| -kp[i] * theta[i] - kd[i] * omega[i])
     } else {
@@ -265,6 +286,29 @@ mod tests {
             let expect = Vector3::from_fn(|k, _| kd[k] * w_c[k]);
             assert!((tau - expect).norm() <= 1e-12 * expect.norm());
         }
+    }
+
+    /// Truth: the braking distance v²/2a — the rate command is √(2a|θ|) where that is below the
+    /// rate limit and the PD's own command (θ = 0.1 rad about X, a = 3e-6 rad/s²: 7.746e-4 rad/s,
+    /// torque zero there to 1e-15), the rate limit far out, the PD itself for small errors.
+    #[test]
+    fn slew_rate_command_respects_the_braking_distance() {
+        let kp = Vector3::new(0.04, 0.04, 0.16);
+        let kd = Vector3::new(3.3, 3.3, 6.0);
+        let lim = Vector3::new(1e-3, 1e-3, 5e-3);
+        let acc = Vector3::new(3e-6, 3e-6, 1e-4);
+        let theta = Vector3::new(0.1, 0.0, 0.0);
+        let w_c = -(2.0 * 3e-6 * 0.1f64).sqrt();
+        let tau = pd_torque_braking(&theta, &Vector3::new(w_c, 0.0, 0.0), &kp, &kd, &lim, &acc);
+        assert!(tau.amax() < 1e-15, "{tau:?}");
+        // 2 rad: the braking rate 3.5e-3 is above the limit, which rules
+        let tau = pd_torque_braking(&Vector3::new(2.0, 0.0, 0.0), &Vector3::new(-1e-3, 0.0, 0.0), &kp, &kd, &lim, &acc);
+        assert!(tau.amax() < 1e-15, "{tau:?}");
+        // 0.01 rad: (kp/kd)θ = 1.2e-4 < √(2a θ) = 2.4e-4: the PD
+        let th = Vector3::new(0.01, -0.004, 0.002);
+        let w = Vector3::new(1e-5, 2e-5, -3e-5);
+        let pd = pd_torque(&th, &w, &kp, &kd, &Vector3::repeat(1.0));
+        assert!((pd_torque_braking(&th, &w, &kp, &kd, &lim, &acc) - pd).norm() < 1e-18);
     }
 
     /// Truth: the rotation vector does not shrink towards 180° (the small-angle vector, sin θ θ̂,
