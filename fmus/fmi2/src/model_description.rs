@@ -73,6 +73,7 @@ const UNITS: &[UnitDef] = &[
     UnitDef { name: "J", base: &[("kg", 1), ("m", 2), ("s", -2)], display: &[], factor: 1.0 },
     UnitDef { name: "mag", base: &[], display: &[], factor: 1.0 },
     UnitDef { name: "1/s", base: &[("s", -1)], display: &[], factor: 1.0 },
+    UnitDef { name: "rad/s2", base: &[("s", -2), ("rad", 1)], display: &[("deg/s2", DEG_PER_RAD)], factor: 1.0 },
 ];
 
 /// Whether `unit` is one the model description can define.
@@ -152,6 +153,13 @@ pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
 
     // Units actually used, in table order.
     let used: BTreeSet<&str> = decl.vars.iter().filter_map(|v| v.unit).collect();
+    // a unit without a definition would be dropped here and refused by importers (fmpy:
+    // "The unit ... is not defined"): refuse it already (the packager reports the panic)
+    for v in &decl.vars {
+        if let Some(u) = v.unit {
+            assert!(known_unit(u), "variable {}: unit \"{u}\" has no definition in UNITS", v.name);
+        }
+    }
     io(w.write_event(Event::Start(BytesStart::new("UnitDefinitions"))));
     for u in UNITS.iter().filter(|u| used.contains(u.name)) {
         let mut unit = BytesStart::new("Unit");
