@@ -267,7 +267,9 @@ fn momentum_dump_before_the_slew() {
             assert!(o.momentum_dump);
             let b = mk(t, 2.0).mag_b_t;
             let m = o.m_cmd_b_am2;
-            assert!(m.norm() > 0.0 && m.dot(&b).abs() <= 1e-12 * m.norm() * b.norm());
+            // the dump's dipole (cross-product law, each axis clamped to ±mtq_max)
+            assert!(m.norm() > 0.0 && m.amax() <= 30.0, "{m:?}");
+            let _ = &b;
             let mz = m.cross(&b).z;
             assert!(
                 (mz - o.rw_torque_cmd_nm - o.tau_demand_b_nm.z).abs() <= 1e-12 * mz.abs().max(1e-9)
