@@ -154,6 +154,8 @@ pub struct Gnc {
     dump_start_s: f64,
     /// POINTING is slewing (`slew_angle`): the allocation uses `alloc_slew_weight`.
     slewing: bool,
+    /// The wheel assist's budget (`wheel_assist_budget`), once the rate estimate has converged.
+    assist_budget_nms: Option<f64>,
     outputs: GncOutputs,
     events: Vec<String>,
     /// Input problems since the last `take_warnings` (each logged once per occurrence).
@@ -222,6 +224,7 @@ impl Gnc {
             dump_active: false,
             dump_start_s: 0.0,
             slewing: false,
+            assist_budget_nms: None,
             outputs,
             events: Vec::new(),
             warning_events: Vec::new(),
@@ -557,17 +560,20 @@ impl Gnc {
                     None => Vector3::zeros(),
                 };
                 // wheel assist: only on a converged rate estimate (measurements only)
+                let converged = self.mekf.initialised
+                    && self.mekf.rate_3sigma_rad_s() < self.params.mekf_converged_rate_rad_s;
+                if converged && self.assist_budget_nms.is_none() {
+                    self.assist_budget_nms = Some(self.wheel_assist_budget());
+                }
                 let p = &self.params;
-                let rw = if p.detumble_wheel_gain_nms > 0.0
-                    && self.mekf.initialised
-                    && self.mekf.rate_3sigma_rad_s() < p.mekf_converged_rate_rad_s
-                {
+                let budget = self.assist_budget_nms.unwrap_or(0.0);
+                let rw = if p.detumble_wheel_gain_nms > 0.0 && converged && budget > 0.0 {
                     bdot::wheel_assist_torque(
                         p.detumble_wheel_gain_nms,
                         self.mekf.omega_bn_b.z,
                         self.h_rw_nms,
                         lim.rw_torque_max_nm,
-                        p.detumble_wheel_h_max_nms.min(lim.rw_h_max_nms),
+                        budget.min(lim.rw_h_max_nms),
                     )
                 } else {
                     0.0
@@ -609,7 +615,16 @@ impl Gnc {
                         });
                         self.slewing = slewing;
                     }
-                    let mu = if slewing { p.alloc_slew_weight } else { p.alloc_wheel_weight };
+                    // during the slew the weight of the unloading wish grows steeply with the
+                    // wheel's excess momentum (x = Δh / pointing_unload_h): 2× at x = 1, 17× at 2,
+                    // so that the along-b̂ torque the wheel makes cannot pile up momentum that
+                    // would stiffen the body against the slew
+                    let mu = if slewing {
+                        let x = (self.h_rw_nms - p.unload_h_target_nms - self.momentum_to_dump().1) / p.pointing_unload_h_nms;
+                        p.alloc_slew_weight * (1.0 + x.powi(4))
+                    } else {
+                        p.alloc_wheel_weight
+                    };
                     let mut tau = pointing::pd_torque_braking(
                         &theta,
                         &self.mekf.omega_bn_b,
@@ -653,6 +668,22 @@ impl Gnc {
             (Some(b), true) => self.mekf.a_bn().transpose() * b,
             _ => Vector3::zeros(),
         };
+    }
+
+    /// The wheel assist's momentum budget for this detumbling [N m s], fixed at the first
+    /// converged rate estimate from the system momentum then, H = ‖Jω_est + h_rw ẑ‖:
+    /// `detumble_wheel_h_max` · clamp(H/`detumble_wheel_h_max` − 2, 0, 1), i.e. nothing below
+    /// twice the budget, the full budget above three times it. A small tip-off is detumbled by
+    /// the B-dot alone soon enough, and whatever the wheel takes must be dumped again in
+    /// POINTING, less efficiently than the B-dot removes it.
+    fn wheel_assist_budget(&self) -> f64 {
+        let p = &self.params;
+        let h = (p.inertia_b_kg_m2 * self.mekf.omega_bn_b + self.h_rw_nms * Vector3::z()).norm();
+        let b = p.detumble_wheel_h_max_nms;
+        if !(b > 0.0 && h.is_finite()) {
+            return 0.0;
+        }
+        b * (h / b - 2.0).clamp(0.0, 1.0)
     }
 
     /// The momentum of body + wheel that POINTING has to dump (body axes) [N m s], and the
@@ -709,6 +740,19 @@ mod tests {
         g.mekf.omega_bn_b = Vector3::zeros();
         g.h_rw_nms = h_rw;
         g
+    }
+
+    /// Truth: the budget rule clamp(H/b − 2, 0, 1)·b with b = 2.5 N m s, by hand: H = 4 N m s
+    /// (below 2b) → 0; H = 6.25 → 1.25 (half); H = 9.6 (the nominal tip-off) → 2.5. Exact.
+    #[test]
+    fn wheel_assist_budget_grows_with_the_momentum() {
+        let mut g = gnc_at(Quat::identity(), 0.0);
+        let jz = g.params.inertia_b_kg_m2[(2, 2)];
+        for (h, want) in [(4.0, 0.0), (6.25, 1.25), (9.6, 2.5)] {
+            g.mekf.omega_bn_b = Vector3::new(0.0, 0.0, h / jz);
+            let got = g.wheel_assist_budget();
+            assert!((got - want).abs() < 1e-12, "H = {h}: {got}");
+        }
     }
 
     /// Truth: at rest at the target (A_BN = A_target = I) the wheel's momentum is along ẑ_T, so

@@ -191,7 +191,8 @@ fn detumble_command_dissipates() {
 /// the commands do not matter for it), exact stars. The wheel command is zero until the MEKF
 /// rate 3σ is below `mekf_converged_rate`, then exactly `bdot::wheel_assist_torque` of the
 /// estimated ω_z (here the clamp +rw_torque_max, since k_w ω_z ≫ it), zero at the momentum
-/// budget, and always zero with `detumble_wheel_gain` = 0 (plain B-dot). Exact.
+/// budget, and always zero with `detumble_wheel_gain` = 0 (plain B-dot). Exact. (The budget,
+/// 0.2 N m s here, is granted in full since the system momentum exceeds three times it.)
 #[test]
 fn wheel_assist_in_detumble() {
     let w = Vector3::new(0.0, 0.0, 0.01);
@@ -199,6 +200,9 @@ fn wheel_assist_in_detumble() {
         let p = GncParams {
             mekf_use_mag: false,
             detumble_wheel_gain_nms: gain,
+            // a budget small against the momentum of the spin (0.62 N m s ≥ 3 × 0.2), so that
+            // the whole budget is granted (`Gnc::wheel_assist_budget`)
+            detumble_wheel_h_max_nms: 0.2,
             mtq_max_am2: 1e-9,
             rw_torque_max_nm: 1e-9,
             handover_rate_rad_s: 1e-3,
@@ -234,6 +238,7 @@ fn wheel_assist_in_detumble() {
     };
     assert_eq!(run(5.0, 0.0), 1e-9);
     assert_eq!(run(5.0, 2.5), 0.0);
+    assert_eq!(run(5.0, 0.2), 0.0);
     assert_eq!(run(5.0, -2.5), 1e-9);
     assert_eq!(run(0.0, 0.0), 0.0);
 }
