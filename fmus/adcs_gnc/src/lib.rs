@@ -156,6 +156,8 @@ pub struct Gnc {
     slewing: bool,
     /// The wheel assist's budget (`wheel_assist_budget`), once the rate estimate has converged.
     assist_budget_nms: Option<f64>,
+    /// The momentum the wheel keeps along ẑ_T in POINTING, decided at the handover.
+    kept_nms: Option<f64>,
     outputs: GncOutputs,
     events: Vec<String>,
     /// Input problems since the last `take_warnings` (each logged once per occurrence).
@@ -225,6 +227,7 @@ impl Gnc {
             dump_start_s: 0.0,
             slewing: false,
             assist_budget_nms: None,
+            kept_nms: None,
             outputs,
             events: Vec::new(),
             warning_events: Vec::new(),
@@ -390,7 +393,11 @@ impl Gnc {
         if let Some(reason) = self.modes.update(t, h, &mi, &th) {
             self.events.push(reason);
             self.dump_active = false;
+            self.kept_nms = None;
             if self.modes.mode == Mode::Pointing {
+                // what the wheel keeps is decided now, once (a wheel momentum that followed ΔH
+                // would justify whatever the allocation piled into it)
+                self.kept_nms = Some(self.momentum_to_keep());
                 // the wheel's momentum beyond what it may keep at the target decides
                 let dh_w = (self.h_rw_nms - self.params.unload_h_target_nms - self.momentum_to_dump().1).abs();
                 if dh_w > self.params.pointing_unload_h_nms
@@ -412,14 +419,15 @@ impl Gnc {
         }
         if self.dump_active && self.modes.mode == Mode::Pointing {
             let dh = self.momentum_to_dump().0.norm();
+            let done = self.dump_threshold_nms();
             let limit_s = DUMP_MAX_ORBITS * bdot::orbit_period_s(self.params.orbit_a_m);
-            if dh <= self.params.pointing_unload_h_nms {
+            if dh <= done {
                 self.dump_active = false;
                 self.events.push(format!(
                     "t = {t:.3} s: POINTING: momentum of body + wheel {dh:.3} N m s (h_rw = {:.3} N m s) <= pointing_unload_h \
-                     {:.3} N m s after {:.1} s of dumping: slew starts",
+                     / (1 + |kept| / 0.5 N m s) = {:.3} N m s after {:.1} s of dumping: slew starts",
                     self.h_rw_nms,
-                    self.params.pointing_unload_h_nms,
+                    done,
                     t - self.dump_start_s
                 ));
             } else if t - self.dump_start_s >= limit_s {
@@ -694,17 +702,44 @@ impl Gnc {
     /// the target's hemisphere (a body at rest holds ΔH along its own Z, so the dump then turns
     /// it towards +ẑ_T, not −ẑ_T). Returns (ΔH − k ẑ_T, k (ẑ_T)_z).
     fn momentum_to_dump(&self) -> (Vector3<f64>, f64) {
-        let p = &self.params;
-        let w = if self.mekf.initialised { self.mekf.omega_bn_b } else { Vector3::zeros() };
-        let dh = p.inertia_b_kg_m2 * w + (self.h_rw_nms - p.unload_h_target_nms) * Vector3::z();
+        let dh = self.momentum_error_b();
         if !self.mekf.initialised {
             return (dh, 0.0);
         }
-        // ẑ_T in body axes: A_BN A_TNᵀ e₃
-        let z_t = self.mekf.a_bn() * p.a_target_bn.transpose().column(2);
-        let f = (5.0 * z_t.z).clamp(0.0, 1.0);
-        let keep = f * dh.dot(&z_t).clamp(-p.detumble_wheel_h_max_nms, p.detumble_wheel_h_max_nms);
+        let z_t = self.target_z_b();
+        let keep = self.kept_nms.unwrap_or_else(|| self.momentum_to_keep());
         (dh - keep * z_t, keep * z_t.z)
+    }
+
+    /// ΔH = Jω_est + (h_rw − unload_h_target)ẑ, body axes [N m s].
+    fn momentum_error_b(&self) -> Vector3<f64> {
+        let p = &self.params;
+        let w = if self.mekf.initialised { self.mekf.omega_bn_b } else { Vector3::zeros() };
+        p.inertia_b_kg_m2 * w + (self.h_rw_nms - p.unload_h_target_nms) * Vector3::z()
+    }
+
+    /// ẑ_T, the target's Z axis in body axes: A_BN A_TNᵀ e₃.
+    fn target_z_b(&self) -> Vector3<f64> {
+        self.mekf.a_bn() * self.params.a_target_bn.transpose().column(2)
+    }
+
+    /// k of `momentum_to_dump` from the present state (frozen at the handover in `kept_nms`).
+    fn momentum_to_keep(&self) -> f64 {
+        if !self.mekf.initialised {
+            return 0.0;
+        }
+        let p = &self.params;
+        let z_t = self.target_z_b();
+        let f = (5.0 * z_t.z).clamp(0.0, 1.0);
+        f * self.momentum_error_b().dot(&z_t).clamp(-p.detumble_wheel_h_max_nms, p.detumble_wheel_h_max_nms)
+    }
+
+    /// The dump ends below pointing_unload_h / (1 + |k|/0.5 N m s): the residual ⟂ ẑ_T tilts the
+    /// wheel axis, held by k, by atan(residual/|k|), which the slew could only remove as slowly as
+    /// the dump itself (0.3 N m s against k = 2 N m s: 8.5°; 0.06 N m s: 1.7°).
+    fn dump_threshold_nms(&self) -> f64 {
+        let k = self.kept_nms.unwrap_or(0.0);
+        self.params.pointing_unload_h_nms / (1.0 + k.abs() / 0.5)
     }
 
     fn fill_outputs(&mut self) {
@@ -740,6 +775,21 @@ mod tests {
         g.mekf.omega_bn_b = Vector3::zeros();
         g.h_rw_nms = h_rw;
         g
+    }
+
+    /// Truth: what the wheel keeps is the value frozen at the handover, not the present ΔH·ẑ_T
+    /// (frozen 0 → the whole ΔH is to dump even at the target); the dump ends below
+    /// 0.3/(1 + |k|/0.5): 0.06 N m s for k = 2, 0.3 for k = 0. Exact.
+    #[test]
+    fn kept_momentum_is_frozen_and_sets_the_dump_threshold() {
+        let mut g = gnc_at(Quat::identity(), 2.0);
+        g.kept_nms = Some(0.0);
+        let (dump, keep) = g.momentum_to_dump();
+        assert_eq!((dump, keep), (Vector3::new(0.0, 0.0, 2.0), 0.0));
+        assert_eq!(g.dump_threshold_nms(), 0.3);
+        g.kept_nms = Some(2.0);
+        assert!((g.dump_threshold_nms() - 0.06).abs() < 1e-15);
+        assert!(g.momentum_to_dump().0.norm() < 1e-12);
     }
 
     /// Truth: the budget rule clamp(H/b − 2, 0, 1)·b with b = 2.5 N m s, by hand: H = 4 N m s

@@ -245,9 +245,11 @@ fn wheel_assist_in_detumble() {
 
 /// Truth: the momentum dump before the slew through `Gnc` — a body at rest (exact stars), the
 /// wheel reporting 2 N m s > `pointing_unload_h` at the handover: the switch is followed by the
-/// dump (event, `momentum_dump` output), whose dipole is ⟂ b and whose wheel command takes the
-/// magnetic Z torque (the body feels −k_z ω_z about Z: `tau_demand` z, 1e-12); when the
-/// tachometer reports 0.1 N m s the slew starts (event, flag cleared, PD demand again).
+/// dump (event, `momentum_dump` output), whose dipole stays within ±30 A m² and whose wheel
+/// command takes the magnetic Z torque (the body feels −k_z ω_z about Z: `tau_demand` z, 1e-12);
+/// when the tachometer reports 0.1 N m s the slew starts (event, flag cleared, PD demand again).
+/// The body is upside down (160° about X), so the wheel keeps nothing along the target's Z and
+/// the whole momentum is to dump.
 #[test]
 fn momentum_dump_before_the_slew() {
     let p = GncParams {
@@ -256,7 +258,7 @@ fn momentum_dump_before_the_slew() {
         ..Default::default()
     };
     let mut g = Gnc::new(p).unwrap();
-    let a = dcm_from_rotation_vector(&Vector3::new(0.4, -0.3, 0.2));
+    let a = dcm_from_rotation_vector(&Vector3::new(2.8, -0.3, 0.2));
     let mk = |t: f64, h: f64| {
         let mut m = meas(&a, t);
         m.h_rw_nms = h;
