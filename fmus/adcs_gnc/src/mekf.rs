@@ -42,8 +42,11 @@ use adcs_core::quaternion::Quat;
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-/// Largest internal propagation sub-step [s].
-pub const MAX_SUBSTEP_S: f64 = 0.05;
+/// Largest internal propagation sub-step [s]: one sub-step per 0.1 s GNC step (ω·dt ≤ 0.014 rad
+/// at the largest tip-off rate; see the README for the accuracy against 0.05 s).
+pub const MAX_SUBSTEP_S: f64 = 0.1;
+/// Relative slack in ⌈h / MAX_SUBSTEP_S⌉, so that a step a rounding above 0.1 s is one sub-step.
+const SUBSTEP_SLACK: f64 = 1e-9;
 
 /// What the filter knows about the torques over one propagation interval.
 #[derive(Clone, Copy, Debug)]
@@ -299,12 +302,12 @@ impl Mekf {
     }
 
     /// Propagates reference and covariance over `h` seconds (any h > 0; RK4 on (q, ω) on
-    /// ⌈h/0.05 s⌉ equal sub-steps).
+    /// ⌈h/0.1 s⌉ equal sub-steps).
     pub fn propagate(&mut self, inp: &DynamicsInput, h: f64, q_att: f64, q_rate: f64) {
         if !self.initialised || !(h > 0.0) || !h.is_finite() {
             return;
         }
-        let n = (h / MAX_SUBSTEP_S).ceil().max(1.0) as usize;
+        let n = (h / MAX_SUBSTEP_S * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as usize;
         let dt = h / n as f64;
         let gg = GravityGradient::of(inp.r_n_m);
         let q_aa = q_att * dt + q_rate * dt * dt * dt / 3.0;
@@ -509,7 +512,7 @@ mod tests {
         }
 
         pub fn propagate(m: &mut Mekf, inp: &DynamicsInput, h: f64, q_att: f64, q_rate: f64) {
-            let n = (h / MAX_SUBSTEP_S).ceil().max(1.0) as usize;
+            let n = (h / MAX_SUBSTEP_S * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as usize;
             let dt = h / n as f64;
             let gg = GravityGradient::of(inp.r_n_m);
             let mut q = m.q_bn.0;
