@@ -810,8 +810,10 @@ fn load(dirs: &[PathBuf]) -> Result<Loaded, crate::Error> {
             )));
         }
     }
+    // f64::total_cmp is a total order (equal keys are equal bits), so the parallel sort gives
+    // the same vector as any other sort: the summary stays byte-identical
     for p in pooled.iter_mut() {
-        p.sort_unstable_by(f64::total_cmp);
+        rayon::slice::ParallelSliceMut::par_sort_unstable_by(p.as_mut_slice(), f64::total_cmp);
     }
     Ok(Loaded { shards, records: by_index.into_values().map(|(r, _)| r).collect(), pooled })
 }
