@@ -245,13 +245,7 @@ mod tests {
     /// ⇒ k = 0.2087 N m s (tolerance 1e-3 relative).
     #[test]
     fn sizing_formula_default_scenario() {
-        let field = DipoleField::new(
-            FieldModel::Tilted,
-            IGRF13_G10_NT,
-            IGRF13_G11_NT,
-            IGRF13_H11_NT,
-        )
-        .unwrap();
+        let field = DipoleField::igrf13_2020(FieldModel::Tilted);
         assert!((orbit_period_s(6878e3) - 5676.8).abs() < 0.1);
         let b0 = (IGRF13_G10_NT.powi(2) + IGRF13_G11_NT.powi(2) + IGRF13_H11_NT.powi(2)).sqrt();
         let tilt = (IGRF13_G10_NT.abs() / b0).acos();

@@ -474,7 +474,6 @@ impl Mekf {
 mod tests {
     use super::*;
     use adcs_core::attitude::{dcm_from_rotation_vector, principal_angle};
-    use adcs_core::constants::{IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT};
     use adcs_core::field::{DipoleField, FieldModel};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
@@ -655,13 +654,7 @@ mod tests {
     fn converges_on_a_known_trajectory() {
         let inertia = Matrix3::from_diagonal(&Vector3::new(62.46, 81.04, 62.45));
         let inertia_inv = inertia.try_inverse().unwrap();
-        let field = DipoleField::new(
-            FieldModel::Tilted,
-            IGRF13_G10_NT,
-            IGRF13_G11_NT,
-            IGRF13_H11_NT,
-        )
-        .unwrap();
+        let field = DipoleField::igrf13_2020(FieldModel::Tilted);
         let mut rng = ChaCha8Rng::seed_from_u64(42);
         // inertial star catalogue: 3000 random directions
         let cat: Vec<Vector3<f64>> = (0..3000).map(|_| gauss3(&mut rng).normalize()).collect();

@@ -4,7 +4,7 @@
 //! Earth (tilted model), or `m̂ = −Z_N` not rotating (aligned model, for validation).
 //! **Limits:** degree 1 only; no secular variation, no crustal or external fields.
 
-use crate::constants::{NT, OMEGA_EARTH_RAD_S, R_FIELD_REF_M};
+use crate::constants::{IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT, NT, OMEGA_EARTH_RAD_S, R_FIELD_REF_M};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +28,12 @@ pub struct DipoleField {
 }
 
 impl DipoleField {
+    /// The field of MISSION.md: IGRF-13 (2020) degree-1 coefficients g10, g11, h11.
+    pub fn igrf13_2020(model: FieldModel) -> Self {
+        DipoleField::new(model, IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT)
+            .expect("the IGRF-13 coefficients are not all zero")
+    }
+
     /// Field from the degree-1 Gauss coefficients [nT]. Returns `None` when all are zero.
     pub fn new(model: FieldModel, g10_nt: f64, g11_nt: f64, h11_nt: f64) -> Option<Self> {
         let m = Vector3::new(g11_nt, h11_nt, g10_nt);
@@ -72,13 +78,12 @@ impl DipoleField {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::constants::*;
 
     /// Truth: on the dipole axis B = 2 B₀ (R/r)³ along the axis direction; on the magnetic
     /// equator B = −B₀ (R/r)³ m̂ (textbook dipole, e.g. Wertz, Spacecraft Attitude Determination, §H).
     #[test]
     fn aligned_dipole_pole_and_equator() {
-        let f = DipoleField::new(FieldModel::Aligned, IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT).unwrap();
+        let f = DipoleField::igrf13_2020(FieldModel::Aligned);
         let r = 7000e3;
         let k = (R_FIELD_REF_M / r).powi(3) * f.b0_t();
         let pole = f.b_n(&Vector3::new(0.0, 0.0, r), 123.0);
@@ -90,7 +95,7 @@ mod tests {
     /// Truth: the tilted axis rotates with the Earth — after a sidereal day it is back.
     #[test]
     fn tilted_dipole_rotates_with_earth() {
-        let f = DipoleField::new(FieldModel::Tilted, IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT).unwrap();
+        let f = DipoleField::igrf13_2020(FieldModel::Tilted);
         let day = 2.0 * std::f64::consts::PI / OMEGA_EARTH_RAD_S;
         assert!((f.m_hat_n(0.0) - f.m_hat_n(day)).norm() < 1e-12);
         assert!((f.m_hat_n(0.0) - f.m_hat_n(day / 2.0)).norm() > 0.1);

@@ -127,13 +127,7 @@ struct Truth {
 
 pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
     let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
-    let field = DipoleField::new(
-        FieldModel::Tilted,
-        IGRF13_G10_NT,
-        IGRF13_G11_NT,
-        IGRF13_H11_NT,
-    )
-    .unwrap();
+    let field = DipoleField::igrf13_2020(FieldModel::Tilted);
     let cat: Vec<(Vector3<f64>, f64)> = (0..4500)
         .map(|_| {
             let v: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(&mut rng));
