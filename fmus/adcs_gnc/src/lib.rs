@@ -399,7 +399,8 @@ impl Gnc {
                 // would justify whatever the allocation piled into it)
                 self.kept_nms = Some(self.momentum_to_keep());
                 // the wheel's momentum beyond what it may keep at the target decides
-                let dh_w = (self.h_rw_nms - self.params.unload_h_target_nms - self.momentum_to_dump().1).abs();
+                let (dump_b, kept_z) = self.momentum_to_dump();
+                let dh_w = self.wheel_excess_nms(kept_z).abs();
                 if dh_w > self.params.pointing_unload_h_nms
                     && self.params.pointing_unload_h_nms < self.params.rw_h_max_nms
                 {
@@ -411,8 +412,8 @@ impl Gnc {
                          ({:.3} N m s) before the slew",
                         self.params.pointing_unload_h_nms,
                         self.h_rw_nms,
-                        self.momentum_to_dump().1,
-                        self.momentum_to_dump().0.norm()
+                        kept_z,
+                        dump_b.norm()
                     ));
                 }
             }
@@ -627,8 +628,9 @@ impl Gnc {
                     // wheel's excess momentum (x = Δh / pointing_unload_h): 2× at x = 1, 17× at 2,
                     // so that the along-b̂ torque the wheel makes cannot pile up momentum that
                     // would stiffen the body against the slew
+                    let excess = self.wheel_excess_nms(self.momentum_to_dump().1);
                     let mu = if slewing {
-                        let x = (self.h_rw_nms - p.unload_h_target_nms - self.momentum_to_dump().1) / p.pointing_unload_h_nms;
+                        let x = excess / p.pointing_unload_h_nms;
                         p.alloc_slew_weight * (1.0 + x.powi(4))
                     } else {
                         p.alloc_wheel_weight
@@ -654,7 +656,7 @@ impl Gnc {
                     }
                     tau_demand = tau;
                     // unloading of what the wheel need not keep (see `momentum_to_dump`)
-                    let tau_u = p.unload_gain_1_s * (self.h_rw_nms - p.unload_h_target_nms - self.momentum_to_dump().1);
+                    let tau_u = p.unload_gain_1_s * excess;
                     let a = pointing::allocate(
                         &tau,
                         tau_u,
@@ -709,6 +711,12 @@ impl Gnc {
         let z_t = self.target_z_b();
         let keep = self.kept_nms.unwrap_or_else(|| self.momentum_to_keep());
         (dh - keep * z_t, keep * z_t.z)
+    }
+
+    /// The wheel's momentum beyond its target and what it keeps, h_rw − unload_h_target − kept_z,
+    /// with `kept_z` the second value of `momentum_to_dump` [N m s].
+    fn wheel_excess_nms(&self, kept_z: f64) -> f64 {
+        self.h_rw_nms - self.params.unload_h_target_nms - kept_z
     }
 
     /// ΔH = Jω_est + (h_rw − unload_h_target)ẑ, body axes [N m s].
