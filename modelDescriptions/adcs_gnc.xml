@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{e21c4607-fbd7-5998-bf91-47652842e86d}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{e2fa105f-606c-51fd-a321-03ef26e55a08}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_gnc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -448,7 +448,7 @@
     </ScalarVariable>
     <!-- index 96 -->
     <ScalarVariable name="detumble_wheel_h_max" valueReference="95" description="Momentum budget of the wheel assist in DETUMBLE: it never drives |h_rw| beyond this (&lt;= rw_h_max)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.5" unit="N.m.s" min="0"/>
+      <Real start="4" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 97 -->
     <ScalarVariable name="kp[1]" valueReference="96" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
@@ -548,78 +548,82 @@
     </ScalarVariable>
     <!-- index 121 -->
     <ScalarVariable name="alloc_slew_weight" valueReference="120" description="Allocation weight of the unloading wish during the slew (above alloc_wheel_weight: the wheel gathers less momentum)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.01" unit="1" min="0"/>
+      <Real start="0.001" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="pointing_unload_h" valueReference="121" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.3" unit="N.m.s" min="0"/>
+    <ScalarVariable name="slew_gyro_torque" valueReference="121" description="Gyroscopic torque |h_rw| w_xy the slew may ask of the magnetorquers: the X/Y rate command stays below this / |h_rw| (0: off)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0003" unit="N.m" min="0"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="orbit_a" valueReference="122" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
+    <ScalarVariable name="pointing_unload_h" valueReference="122" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="orbit_i" valueReference="123" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="orbit_a" valueReference="123" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="field_model" valueReference="124" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="0" max="1"/>
+    <ScalarVariable name="orbit_i" valueReference="124" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="field_g10" valueReference="125" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-29404.8" unit="nT"/>
+    <ScalarVariable name="field_model" valueReference="125" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="field_g11" valueReference="126" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1450.9" unit="nT"/>
+    <ScalarVariable name="field_g10" valueReference="126" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-29404.8" unit="nT"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="field_h11" valueReference="127" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4652.5" unit="nT"/>
+    <ScalarVariable name="field_g11" valueReference="127" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1450.9" unit="nT"/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="st_sigma" valueReference="128" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
+    <ScalarVariable name="field_h11" valueReference="128" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4652.5" unit="nT"/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="mag_sigma" valueReference="129" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
+    <ScalarVariable name="st_sigma" valueReference="129" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="mekf_use_mag" valueReference="130" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="mag_sigma" valueReference="130" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="mekf_q_att" valueReference="131" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-14" unit="1" min="0"/>
-    </ScalarVariable>
-    <!-- index 133 -->
-    <ScalarVariable name="mekf_q_rate" valueReference="132" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-13" unit="1" min="0"/>
-    </ScalarVariable>
-    <!-- index 134 -->
-    <ScalarVariable name="mekf_p0_att" valueReference="133" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
-    </ScalarVariable>
-    <!-- index 135 -->
-    <ScalarVariable name="mekf_p0_rate" valueReference="134" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
-    </ScalarVariable>
-    <!-- index 136 -->
-    <ScalarVariable name="mekf_gravity_gradient" valueReference="135" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_use_mag" valueReference="131" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="mekf_q_att" valueReference="132" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-14" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="mekf_q_rate" valueReference="133" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-13" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="mekf_p0_att" valueReference="134" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="mekf_p0_rate" valueReference="135" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
+    </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="mekf_converged_att" valueReference="136" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
+    <ScalarVariable name="mekf_gravity_gradient" valueReference="136" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 138 -->
-    <ScalarVariable name="mekf_converged_rate" valueReference="137" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="mekf_converged_att" valueReference="137" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
     <!-- index 139 -->
-    <ScalarVariable name="mekf_reinit_angle" valueReference="138" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_converged_rate" valueReference="138" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="mekf_reinit_angle" valueReference="139" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -635,12 +635,17 @@ impl Gnc {
                     } else {
                         p.alloc_wheel_weight
                     };
+                    let rate_limit = pointing::gyroscopic_rate_limit(
+                        &p.pointing_rate_limit_rad_s,
+                        self.h_rw_nms,
+                        p.slew_gyro_torque_nm,
+                    );
                     let mut tau = pointing::pd_torque_braking(
                         &theta,
                         &self.mekf.omega_bn_b,
                         &p.kp,
                         &p.kd,
-                        &p.pointing_rate_limit_rad_s,
+                        &rate_limit,
                         &p.slew_accel_rad_s2,
                     );
                     if p.ff_gravity_gradient && self.r_n_valid {
@@ -805,6 +810,7 @@ mod tests {
     #[test]
     fn wheel_assist_budget_grows_with_the_momentum() {
         let mut g = gnc_at(Quat::identity(), 0.0);
+        g.params.detumble_wheel_h_max_nms = 2.5; // the rule, whatever the default
         let jz = g.params.inertia_b_kg_m2[(2, 2)];
         for (h, want) in [(4.0, 0.0), (6.25, 1.25), (9.6, 2.5)] {
             g.mekf.omega_bn_b = Vector3::new(0.0, 0.0, h / jz);
@@ -821,7 +827,8 @@ mod tests {
         let g = gnc_at(Quat::identity(), 2.0);
         let (dump, keep) = g.momentum_to_dump();
         assert!(dump.norm() < 1e-12 && (keep - 2.0).abs() < 1e-12, "{dump:?} {keep}");
-        let g = gnc_at(Quat::identity(), -3.0);
+        let mut g = gnc_at(Quat::identity(), -3.0);
+        g.params.detumble_wheel_h_max_nms = 2.5; // the clamp, whatever the default
         let (dump, keep) = g.momentum_to_dump();
         assert!((dump - Vector3::new(0.0, 0.0, -0.5)).norm() < 1e-12 && (keep + 2.5).abs() < 1e-12);
         // 180° about X: ẑ_B = −ẑ_T

@@ -75,6 +75,10 @@ pub struct GncParams {
     /// `alloc_wheel_weight`, so that the wheel does not gather momentum while the body turns,
     /// and not so large that the torque along b̂ is lost altogether [1].
     pub alloc_slew_weight: f64,
+    /// `slew_gyro_torque` — the gyroscopic torque the slew may ask of the magnetorquers: turning
+    /// the wheel's momentum h ẑ at ω⟂ needs |ω⟂ × h ẑ| = |h| ω⟂ from outside, so the X/Y rate
+    /// command stays below this / |h_rw| (0: no such limit) [N m].
+    pub slew_gyro_torque_nm: f64,
     /// `ff_gyroscopic` — add ω × (Jω + h ẑ) to the POINTING torque demand.
     pub ff_gyroscopic: bool,
     /// `unload_h_target` — wheel momentum the unloading drives to [N m s].
@@ -123,7 +127,7 @@ impl Default for GncParams {
             bdot_gain_nms: 0.0,
             bdot_tau_s: 0.5,
             detumble_wheel_gain_nms: 5.0,
-            detumble_wheel_h_max_nms: 2.5,
+            detumble_wheel_h_max_nms: 4.0,
             kp: Vector3::new(0.04, 0.04, 0.16),
             kd: Vector3::new(3.3, 3.3, 6.0),
             pointing_rate_limit_rad_s: Vector3::new(1e-3, 1e-3, 5e-3),
@@ -139,7 +143,8 @@ impl Default for GncParams {
             unload_h_target_nms: 0.0,
             alloc_wheel_weight: 1e-4,
             slew_angle_rad: 10f64.to_radians(),
-            alloc_slew_weight: 1e-2,
+            alloc_slew_weight: 1e-3,
+            slew_gyro_torque_nm: 3e-4,
             pointing_unload_h_nms: 0.3,
             ff_gyroscopic: true,
             orbit_a_m: 6878e3,
@@ -308,6 +313,7 @@ impl GncParams {
         non_negative("unload_gain", self.unload_gain_1_s, "1/s")?;
         positive("alloc_wheel_weight", self.alloc_wheel_weight, "")?;
         positive("alloc_slew_weight", self.alloc_slew_weight, "")?;
+        non_negative("slew_gyro_torque", self.slew_gyro_torque_nm, "N m")?;
         non_negative("slew_angle", self.slew_angle_rad, "rad")?;
         positive("pointing_unload_h", self.pointing_unload_h_nms, "N m s")?;
         if !(self.unload_h_target_nms.is_finite()

@@ -71,6 +71,19 @@ pub fn pd_torque_braking(
     }
 }
 
+/// The slew-rate limit with the wheel's momentum in it: turning the wheel's momentum h ẑ at a
+/// rate ω⟂ about X/Y takes the torque |ω⟂ × h ẑ| = |h| ω⟂ from outside the body (the
+/// magnetorquers), so the X/Y limits are lowered to `gyro_torque_nm` / |h| where that is
+/// smaller; Z is unchanged (turning about the wheel axis does not turn its momentum).
+/// `gyro_torque_nm` ≤ 0 or not finite: `rate_limit` unchanged.
+pub fn gyroscopic_rate_limit(rate_limit: &Vector3<f64>, h_rw_nms: f64, gyro_torque_nm: f64) -> Vector3<f64> {
+    if !(gyro_torque_nm > 0.0 && gyro_torque_nm.is_finite()) || h_rw_nms == 0.0 || !h_rw_nms.is_finite() {
+        return *rate_limit;
+    }
+    let w = gyro_torque_nm / h_rw_nms.abs();
+    Vector3::new(rate_limit.x.min(w), rate_limit.y.min(w), rate_limit.z)
+}
+
 /// Gravity-gradient torque 3μ/r³ r̂_B × (J r̂_B) [N m].
 pub fn gravity_gradient_torque(
     a_bn: &Matrix3<f64>,
@@ -313,6 +326,30 @@ mod tests {
         let w = Vector3::new(1e-5, 2e-5, -3e-5);
         let pd = pd_torque(&th, &w, &kp, &kd, &Vector3::repeat(1.0));
         assert!((pd_torque_braking(&th, &w, &kp, &kd, &lim, &acc) - pd).norm() < 1e-18);
+    }
+
+    /// Truth: |h| ω⟂ ≤ the gyroscopic torque for the lowered X/Y limits (the torque ω × hẑ that
+    /// turning the wheel's momentum takes, exact); Z and small momenta unchanged; 0 disables.
+    #[test]
+    fn gyroscopic_rate_limit_bounds_the_torque_of_turning_the_wheel() {
+        let lim = Vector3::new(1e-3, 2e-3, 5e-3);
+        for &h in &[-2.5, -0.3, 0.0, 0.1, 0.3, 1.2, 3.0] {
+            let r = gyroscopic_rate_limit(&lim, h, 3e-4);
+            assert_eq!(r.z, lim.z);
+            for i in 0..2 {
+                assert!(r[i] <= lim[i]);
+                let w = Vector3::new(if i == 0 { r[i] } else { 0.0 }, if i == 1 { r[i] } else { 0.0 }, 0.0);
+                assert!(w.cross(&(h * Vector3::z())).norm() <= 3e-4 * (1.0 + 1e-15), "h {h} axis {i}");
+                // binding only where the plain limit would exceed the torque
+                if lim[i] * h.abs() <= 3e-4 {
+                    assert_eq!(r[i], lim[i]);
+                } else {
+                    assert!((r[i] * h.abs() - 3e-4).abs() < 1e-18);
+                }
+            }
+            assert_eq!(gyroscopic_rate_limit(&lim, h, 0.0), lim);
+        }
+        assert_eq!(gyroscopic_rate_limit(&lim, f64::NAN, 3e-4), lim);
     }
 
     /// Truth: the rotation vector does not shrink towards 180° (the small-angle vector, sin θ θ̂,

@@ -52,16 +52,16 @@ fn assert_pointing_goals(m: &sim::Metrics) {
 
 /// Truth: the simple truth model of `sim/` over 3 orbits with the default parameters, i.e.
 /// wheel-assisted detumbling (`detumble_wheel_gain` = 5 N m s/rad, budget
-/// `detumble_wheel_h_max` = 2.5 N m s) and the momentum dump before the slew
-/// (`pointing_unload_h` = 0.3 N m s). Limits: MISSION.md's goals — detumbling (‖ω‖ ≤ 0.05 rad/s)
-/// ≤ 0.9 orbit (achieved 0.857), ‖ω‖ ≤ 5e-3 rad/s and handover ≤ 1.75 orbit (1.513 / 1.518);
-/// APE < 0.5°, RPE < 0.005 °/s, AD < 0.01°, rate error < 1e-5 rad/s as 99.73th percentiles from
-/// 6500 s after the handover. That window start covers the dump of the ≈ 2.6 N m s the wheel
-/// holds at the handover (4386 s here) and the slew after it: the APE is last above 0.5° at
-/// handover + 5815 s, so the window starts 685 s after the settling. The wheel: never at its
-/// momentum limit, |h_rw| ≤ 3 N m s (2.53 achieved: the 2.5 N m s budget plus the pointing),
-/// the dump logged and ended; the time to fine pointing (APE ≤ 0.5° for good) ≤ 2.7 orbits
-/// (2.543 achieved; 2.404 with the plain B-dot, see `plain_bdot_default_scenario`).
+/// `detumble_wheel_h_max` = 4 N m s scaled by the system momentum: 1.6 N m s for this tip-off)
+/// and the momentum dump before the slew (`pointing_unload_h` = 0.3 N m s). Limits: MISSION.md's
+/// goals — detumbling (‖ω‖ ≤ 0.05 rad/s) ≤ 0.9 orbit (achieved 0.878), ‖ω‖ ≤ 5e-3 rad/s and
+/// handover ≤ 1.75 orbit (1.475 / 1.480); APE < 0.5°, RPE < 0.005 °/s, AD < 0.01°, rate error
+/// < 1e-5 rad/s as 99.73th percentiles from 6500 s after the handover. That window start covers
+/// the dump of the ≈ 1.9 N m s body + wheel hold at the handover (2981 s here) and the slew after
+/// it: the APE is last above 0.5° at handover + 4669 s, so the window starts 1831 s after the
+/// settling. The wheel: never at its momentum limit, |h_rw| ≤ 3 N m s (1.83 achieved), the dump
+/// logged and ended; the time to fine pointing (APE ≤ 0.5° for good) ≤ 2.7 orbits (2.303
+/// achieved; 2.433 with the plain B-dot, see `plain_bdot_default_scenario`).
 #[test]
 fn default_scenario_meets_goals() {
     let sc = Scenario {
@@ -111,13 +111,15 @@ fn default_scenario_meets_goals() {
 
 /// Truth: as `default_scenario_meets_goals` with the plain B-dot (`detumble_wheel_gain` = 0:
 /// the wheel idle in DETUMBLE). It does NOT reach MISSION.md's 0.9 / 1.75 orbit detumbling goals
-/// on this model (1.242 / 2.022 orbits, see README "Tuning"): the limits asserted are what it
-/// achieves, with 5 % margin; the wheel holds nothing at the handover, so no momentum dump, and
-/// the pointing goals hold from 3000 s after the handover (APE last above 0.5° at + 2164 s).
+/// on this model (1.006 / 1.824 orbits with the per-axis saturation of the B-dot; 1.242 / 2.022
+/// when it scaled the dipole, see README "Tuning"): the limits asserted are what it achieves,
+/// with 5 % margin; the wheel holds nothing at the handover, so no momentum dump, and the
+/// pointing goals hold from 4000 s after the handover (APE last above 0.5° at + 3457 s: the
+/// slew of this run starts further from the target than before the B-dot change).
 #[test]
 fn plain_bdot_default_scenario() {
     let sc = Scenario {
-        settle_s: 3000.0,
+        settle_s: 4000.0,
         ..Default::default()
     };
     let m = run(
@@ -129,12 +131,12 @@ fn plain_bdot_default_scenario() {
     );
     print("plain B-dot", &m);
     assert!(
-        m.detumble_time_s <= 1.3 * T_ORB,
+        m.detumble_time_s <= 1.06 * T_ORB,
         "detumble {} s",
         m.detumble_time_s
     );
     assert!(
-        m.handover_time_s <= 2.12 * T_ORB,
+        m.handover_time_s <= 1.92 * T_ORB,
         "handover {} s",
         m.handover_time_s
     );
