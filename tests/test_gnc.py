@@ -352,15 +352,16 @@ def bdot_expected(omega, b, k, tau, mtq_max):
     omega^, d = d(b^)/dt = -omega x b^; H(s) = s/(tau s + 1) in steady state on a vector turning
     at w is d delayed in phase by atan(w tau) and scaled by 1/sqrt(1 + (w tau)^2), i.e.
     y = (d + tau omega x d)/(1 + (w tau)^2) (evaluate H at s = -j w on the turning component;
-    the constant component along omega has no derivative). m = -(k/|b|) y, then scaled so that
-    the largest component is mtq_max (direction kept). Returns (m, d, unsaturated |m|max)."""
+    the constant component along omega has no derivative). m = -(k/|b|) y, then each axis
+    clamped to +-mtq_max on its own (fmus/adcs_gnc/README.md, B-dot: bang-bang per axis when
+    saturated). Returns (m, d, unsaturated |m|max, unsaturated |m|)."""
     w = np.linalg.norm(omega)
     bh = unit(b)
     d = -np.cross(omega, bh)
     y = (d + tau * np.cross(omega, d)) / (1.0 + (w * tau) ** 2)
     m = -(k / np.linalg.norm(b)) * y
     peak = np.abs(m).max()
-    return (m * (mtq_max / peak) if peak > mtq_max else m), d, peak
+    return np.clip(m, -mtq_max, mtq_max), d, peak, np.linalg.norm(m)
 
 
 def bdot_tolerance(omega, tau):
@@ -389,14 +390,15 @@ B0_BODY = np.array([2.0e-5, -1.0e-5, 3.0e-5])  # T, |b| = 37.4 uT
 )
 def test_bdot_dipole_opposes_bhat_dot_and_follows_the_law(omega, params, saturated):
     """Truth: MISSION.md / README B-dot law m = -(k/|b|) d(b^)/dt, k = bdot_gain_used, with the
-    derivative from H(s) = s/(tau s + 1), saturated at mtq_max keeping the direction; fed a
+    derivative from H(s) = s/(tau s + 1), each axis clamped to +-mtq_max on its own; fed a
     field turning in the body as for the body rate omega (d(b^)/dt = -omega x b^ exactly).
     Checks, all in DETUMBLE (no stars, so the MEKF never starts) on m_cmd only:
     - m = 0 at t = 0 (the filter starts at rest) and m . d(b^)/dt < 0 at every later sample;
-    - after 20 tau: the angle between m and -d(b^)/dt is at most the filter's phase lag
-      atan(|omega| tau) + tol, and m equals the closed-form expectation of bdot_expected within
-      tol = bdot_tolerance (relative; twice that when saturated, since the scale factor is
-      perturbed too);
+    - after 20 tau: unsaturated, the angle between m and -d(b^)/dt is at most the filter's phase
+      lag atan(|omega| tau) + tol (a clamped axis turns m by design); m equals the closed-form
+      expectation of bdot_expected within, relative to the unsaturated command,
+      tol = bdot_tolerance (twice that when saturated: an axis near the limit may clamp one
+      sample earlier or later);
     - unsaturated cases: max|m_i| < mtq_max; saturated ones: the law asks > mtq_max and
       max|m_i| = mtq_max to 1e-12 relative."""
     tau = params.get("bdot_tau", BDOT_TAU)
@@ -410,7 +412,7 @@ def test_bdot_dipole_opposes_bhat_dot_and_follows_the_law(omega, params, saturat
     lag = np.arctan(np.linalg.norm(omega) * tau)
     worst_rel = worst_dir = 0.0
     for t, b, m in zip(ts[1:], bs[1:], ms[1:]):
-        m_exp, d, peak = bdot_expected(omega, b, k, tau, mtq_max)
+        m_exp, d, peak, raw = bdot_expected(omega, b, k, tau, mtq_max)
         assert np.dot(m, d) < 0.0, f"t = {t}: m {m} does not oppose d(b^)/dt {d}"
         if saturated:
             assert peak > mtq_max
@@ -418,8 +420,10 @@ def test_bdot_dipole_opposes_bhat_dot_and_follows_the_law(omega, params, saturat
         else:
             assert peak < mtq_max and np.abs(m).max() < mtq_max, (t, m)
         if t >= 20 * tau:
-            worst_dir = max(worst_dir, angle_between(m, -d) - lag)
-            worst_rel = max(worst_rel, np.linalg.norm(m - m_exp) / np.linalg.norm(m_exp))
+            if not saturated:
+                worst_dir = max(worst_dir, angle_between(m, -d) - lag)
+            # the sampling error is relative to the unsaturated law; a clamped axis has none
+            worst_rel = max(worst_rel, np.linalg.norm(m - m_exp) / raw)
     assert worst_dir <= tol, f"m is {worst_dir:.3e} rad beyond the phase lag {lag:.3e} rad (tol {tol:.1e})"
     assert worst_rel <= tol, f"|m - m_expected|/|m_expected| = {worst_rel:.3e} > {tol:.1e}"
 
