@@ -687,8 +687,8 @@ impl Gnc {
 
     /// The wheel assist's momentum budget for this detumbling [N m s], fixed at the first
     /// converged rate estimate from the system momentum then, H = ‖Jω_est + h_rw ẑ‖:
-    /// `detumble_wheel_h_max` · clamp(H/`detumble_wheel_h_max` − 2, 0, 1), i.e. nothing below
-    /// twice the budget, the full budget above three times it. A small tip-off is detumbled by
+    /// `detumble_wheel_h_max` · clamp((H − H₀)/(H₁ − H₀), 0, 1) with (H₀, H₁) =
+    /// `detumble_assist_h`, i.e. nothing below H₀, the full budget from H₁. A small tip-off is detumbled by
     /// the B-dot alone soon enough, and whatever the wheel takes must be dumped again in
     /// POINTING, less efficiently than the B-dot removes it.
     fn wheel_assist_budget(&self) -> f64 {
@@ -698,7 +698,8 @@ impl Gnc {
         if !(b > 0.0 && h.is_finite()) {
             return 0.0;
         }
-        b * (h / b - 2.0).clamp(0.0, 1.0)
+        let [h0, h1] = p.detumble_assist_h_nms;
+        b * ((h - h0) / (h1 - h0)).clamp(0.0, 1.0)
     }
 
     /// The momentum of body + wheel that POINTING has to dump (body axes) [N m s], and the
@@ -810,7 +811,8 @@ mod tests {
     #[test]
     fn wheel_assist_budget_grows_with_the_momentum() {
         let mut g = gnc_at(Quat::identity(), 0.0);
-        g.params.detumble_wheel_h_max_nms = 2.5; // the rule, whatever the default
+        g.params.detumble_wheel_h_max_nms = 2.5; // the rule, whatever the defaults
+        g.params.detumble_assist_h_nms = [5.0, 7.5];
         let jz = g.params.inertia_b_kg_m2[(2, 2)];
         for (h, want) in [(4.0, 0.0), (6.25, 1.25), (9.6, 2.5)] {
             g.mekf.omega_bn_b = Vector3::new(0.0, 0.0, h / jz);

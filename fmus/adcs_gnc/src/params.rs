@@ -30,6 +30,10 @@ pub struct GncParams {
     /// `detumble_wheel_h_max` — momentum budget of the wheel in DETUMBLE: the assist never
     /// drives |h_rw| beyond it (the pointing mode unloads it afterwards) [N m s].
     pub detumble_wheel_h_max_nms: f64,
+    /// `detumble_assist_h[1..2]` — (H₀, H₁): the wheel assist's budget grows with the system
+    /// momentum H at the first converged rate estimate, `detumble_wheel_h_max` ·
+    /// clamp((H − H₀)/(H₁ − H₀), 0, 1): none below H₀, all from H₁ [N m s].
+    pub detumble_assist_h_nms: [f64; 2],
     /// `kp[1..3]` — proportional gains [N m/rad].
     pub kp: Vector3<f64>,
     /// `kd[1..3]` — derivative gains [N m s/rad].
@@ -128,6 +132,7 @@ impl Default for GncParams {
             bdot_tau_s: 0.5,
             detumble_wheel_gain_nms: 5.0,
             detumble_wheel_h_max_nms: 4.0,
+            detumble_assist_h_nms: [8.0, 12.0],
             kp: Vector3::new(0.04, 0.04, 0.16),
             kd: Vector3::new(3.3, 3.3, 6.0),
             pointing_rate_limit_rad_s: Vector3::new(1e-3, 1e-3, 5e-3),
@@ -278,6 +283,14 @@ impl GncParams {
             self.detumble_wheel_h_max_nms,
             "N m s",
         )?;
+        let [h0, h1] = self.detumble_assist_h_nms;
+        non_negative("detumble_assist_h[1]", h0, "N m s")?;
+        if !(h1 > h0) {
+            return Err(err(
+                "detumble_assist_h[2]",
+                format!("is {h1:e} N m s; allowed: > detumble_assist_h[1] = {h0:e} N m s"),
+            ));
+        }
         positive_vec("kp", &self.kp, "N m/rad")?;
         positive_vec("kd", &self.kd, "N m s/rad")?;
         positive_vec(

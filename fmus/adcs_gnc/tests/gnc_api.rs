@@ -200,9 +200,10 @@ fn wheel_assist_in_detumble() {
         let p = GncParams {
             mekf_use_mag: false,
             detumble_wheel_gain_nms: gain,
-            // a budget small against the momentum of the spin (0.62 N m s ≥ 3 × 0.2), so that
-            // the whole budget is granted (`Gnc::wheel_assist_budget`)
+            // a budget granted whole: the momentum of the spin, 0.62 N m s, is above
+            // detumble_assist_h[2] (`Gnc::wheel_assist_budget`)
             detumble_wheel_h_max_nms: 0.2,
+            detumble_assist_h_nms: [0.4, 0.6],
             mtq_max_am2: 1e-9,
             rw_torque_max_nm: 1e-9,
             handover_rate_rad_s: 1e-3,
