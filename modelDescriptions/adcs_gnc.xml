@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{6dddc51e-4a1e-5750-9f23-032e4a709814}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{df9a626b-05bf-5e6a-91b2-c054b65d3d48}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_gnc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -484,11 +484,11 @@
     </ScalarVariable>
     <!-- index 105 -->
     <ScalarVariable name="pointing_rate_limit[1]" valueReference="104" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s" displayUnit="deg/s"/>
+      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 106 -->
     <ScalarVariable name="pointing_rate_limit[2]" valueReference="105" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s" displayUnit="deg/s"/>
+      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 107 -->
     <ScalarVariable name="pointing_rate_limit[3]" valueReference="106" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">

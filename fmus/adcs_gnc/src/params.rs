@@ -135,7 +135,7 @@ impl Default for GncParams {
             detumble_assist_h_nms: [8.0, 12.0],
             kp: Vector3::new(0.04, 0.04, 0.16),
             kd: Vector3::new(3.3, 3.3, 6.0),
-            pointing_rate_limit_rad_s: Vector3::new(1e-3, 1e-3, 5e-3),
+            pointing_rate_limit_rad_s: Vector3::new(2e-3, 2e-3, 5e-3),
             slew_accel_rad_s2: Vector3::new(3e-6, 3e-6, 1e-4),
             ff_gravity_gradient: true,
             handover_rate_rad_s: 5e-3,

@@ -58,10 +58,10 @@ fn assert_pointing_goals(m: &sim::Metrics) {
 /// handover ≤ 1.75 orbit (1.475 / 1.480); APE < 0.5°, RPE < 0.005 °/s, AD < 0.01°, rate error
 /// < 1e-5 rad/s as 99.73th percentiles from 6500 s after the handover. That window start covers
 /// the dump of the ≈ 1.9 N m s body + wheel hold at the handover (2981 s here) and the slew after
-/// it: the APE is last above 0.5° at handover + 4669 s, so the window starts 1831 s after the
+/// it: the APE is last above 0.5° at handover + 3754 s, so the window starts 2746 s after the
 /// settling. The wheel: never at its momentum limit, |h_rw| ≤ 3 N m s (1.83 achieved), the dump
-/// logged and ended; the time to fine pointing (APE ≤ 0.5° for good) ≤ 2.7 orbits (2.303
-/// achieved; 2.433 with the plain B-dot, see `plain_bdot_default_scenario`).
+/// logged and ended; the time to fine pointing (APE ≤ 0.5° for good) ≤ 2.7 orbits (2.142
+/// achieved; 2.453 with the plain B-dot, see `plain_bdot_default_scenario`).
 #[test]
 fn default_scenario_meets_goals() {
     let sc = Scenario {
@@ -114,7 +114,7 @@ fn default_scenario_meets_goals() {
 /// on this model (1.006 / 1.824 orbits with the per-axis saturation of the B-dot; 1.242 / 2.022
 /// when it scaled the dipole, see README "Tuning"): the limits asserted are what it achieves,
 /// with 5 % margin; the wheel holds nothing at the handover, so no momentum dump, and the
-/// pointing goals hold from 4000 s after the handover (APE last above 0.5° at + 3457 s: the
+/// pointing goals hold from 4000 s after the handover (APE last above 0.5° at + 3569 s: the
 /// slew of this run starts further from the target than before the B-dot change).
 #[test]
 fn plain_bdot_default_scenario() {
