@@ -285,10 +285,10 @@ impl GncParams {
         )?;
         let [h0, h1] = self.detumble_assist_h_nms;
         non_negative("detumble_assist_h[1]", h0, "N m s")?;
-        if !(h1 > h0) {
+        if !(h1 > h0 && h1.is_finite()) {
             return Err(err(
                 "detumble_assist_h[2]",
-                format!("is {h1:e} N m s; allowed: > detumble_assist_h[1] = {h0:e} N m s"),
+                format!("is {h1:e} N m s; allowed: finite and > detumble_assist_h[1] = {h0:e} N m s"),
             ));
         }
         positive_vec("kp", &self.kp, "N m/rad")?;
@@ -461,5 +461,39 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(p.validate().unwrap_err().variable, "pointing_unload_h");
+        // the ramp of the wheel assist and the gyroscopic slew limit
+        for (ramp, var) in [
+            ([-1.0, 12.0], "detumble_assist_h[1]"),
+            ([8.0, 8.0], "detumble_assist_h[2]"),
+            ([8.0, f64::INFINITY], "detumble_assist_h[2]"),
+            ([f64::NAN, 12.0], "detumble_assist_h[1]"),
+        ] {
+            let p = GncParams {
+                detumble_assist_h_nms: ramp,
+                ..Default::default()
+            };
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.variable, var, "{ramp:?}: {e}");
+        }
+        let e = GncParams {
+            detumble_assist_h_nms: [8.0, 7.0],
+            ..Default::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.to_string().contains("7e0") && e.to_string().contains("8e0"), "{e}");
+        for v in [-1e-4, f64::NAN] {
+            let p = GncParams {
+                slew_gyro_torque_nm: v,
+                ..Default::default()
+            };
+            assert_eq!(p.validate().unwrap_err().variable, "slew_gyro_torque");
+        }
+        assert!(GncParams {
+            slew_gyro_torque_nm: 0.0,
+            ..Default::default()
+        }
+        .validate()
+        .is_ok());
     }
 }
