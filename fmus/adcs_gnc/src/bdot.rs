@@ -75,12 +75,18 @@ pub fn bdot_dipole(
     if !(nb > 0.0 && nb.is_finite() && bhat_dot.iter().all(|x| x.is_finite())) {
         return Vector3::zeros();
     }
-    let m = (-(k_nms / nb) * bhat_dot).map(|x| x.clamp(-mtq_max_am2, mtq_max_am2));
+    let m = clamp_each_axis(&(-(k_nms / nb) * bhat_dot), mtq_max_am2);
     if m.iter().all(|x| x.is_finite()) {
         m
     } else {
         Vector3::zeros()
     }
+}
+
+/// Clamps each component of `m` to ±`limit` on its own (signs kept, direction not): the
+/// saturation of the B-dot and of the momentum dump, bang-bang per axis when saturated.
+pub fn clamp_each_axis(m: &Vector3<f64>, limit: f64) -> Vector3<f64> {
+    m.map(|x| x.clamp(-limit, limit))
 }
 
 /// Scales `m` so that its largest component is at most `limit`, keeping its direction.

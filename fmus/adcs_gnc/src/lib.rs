@@ -613,7 +613,7 @@ impl Gnc {
                     let p = &self.params;
                     let a_est = self.mekf.a_bn();
                     let theta = pointing::attitude_error(&a_est, &p.a_target_bn);
-                    // slew with hysteresis: above slew_angle until below half of it
+                    // slew with hysteresis: from above slew_angle until below SLEW_EXIT_FRACTION of it
                     let err = theta.norm();
                     let slewing = if self.slewing { err > SLEW_EXIT_FRACTION * p.slew_angle_rad } else { err > p.slew_angle_rad };
                     if slewing != self.slewing {
@@ -806,8 +806,9 @@ mod tests {
         assert!(g.momentum_to_dump().0.norm() < 1e-12);
     }
 
-    /// Truth: the budget rule clamp(H/b − 2, 0, 1)·b with b = 2.5 N m s, by hand: H = 4 N m s
-    /// (below 2b) → 0; H = 6.25 → 1.25 (half); H = 9.6 (the nominal tip-off) → 2.5. Exact.
+    /// Truth: the budget rule b·clamp((H − H₀)/(H₁ − H₀), 0, 1) with b = 2.5, (H₀, H₁) = (5, 7.5)
+    /// N m s, by hand: H = 4 N m s (below H₀) → 0; H = 6.25 → 1.25 (half); H = 9.6 (the nominal
+    /// tip-off) → 2.5. Exact.
     #[test]
     fn wheel_assist_budget_grows_with_the_momentum() {
         let mut g = gnc_at(Quat::identity(), 0.0);

@@ -48,6 +48,12 @@ pub const MAX_SUBSTEP_S: f64 = 0.1;
 /// Relative slack in ⌈h / MAX_SUBSTEP_S⌉, so that a step a rounding above 0.1 s is one sub-step.
 const SUBSTEP_SLACK: f64 = 1e-9;
 
+/// ⌈h / MAX_SUBSTEP_S⌉ (at least 1, with `SUBSTEP_SLACK`): the number of equal propagation
+/// sub-steps over `h` seconds.
+fn substep_count(h: f64) -> usize {
+    (h / MAX_SUBSTEP_S * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as usize
+}
+
 /// What the filter knows about the torques over one propagation interval.
 #[derive(Clone, Copy, Debug)]
 pub struct DynamicsInput<'a> {
@@ -307,7 +313,7 @@ impl Mekf {
         if !self.initialised || !(h > 0.0) || !h.is_finite() {
             return;
         }
-        let n = (h / MAX_SUBSTEP_S * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as usize;
+        let n = substep_count(h);
         let dt = h / n as f64;
         let gg = GravityGradient::of(inp.r_n_m);
         let q_aa = q_att * dt + q_rate * dt * dt * dt / 3.0;
@@ -511,7 +517,7 @@ mod tests {
         }
 
         pub fn propagate(m: &mut Mekf, inp: &DynamicsInput, h: f64, q_att: f64, q_rate: f64) {
-            let n = (h / MAX_SUBSTEP_S * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as usize;
+            let n = substep_count(h);
             let dt = h / n as f64;
             let gg = GravityGradient::of(inp.r_n_m);
             let mut q = m.q_bn.0;

@@ -17,7 +17,7 @@
 //! body feels −ḣ ẑ), clamped to ±rw_torque_max and to zero where it would push |h_rw|
 //! beyond rw_h_max.
 
-use crate::bdot::saturate_keep_direction;
+use crate::bdot::{clamp_each_axis, saturate_keep_direction};
 use adcs_core::attitude::rotation_vector_of;
 use adcs_core::constants::MU_EARTH_M3_S2;
 use nalgebra::{Matrix3, Vector3};
@@ -77,9 +77,10 @@ pub fn pd_torque_braking(
 /// smaller; Z is unchanged (turning about the wheel axis does not turn its momentum).
 /// `gyro_torque_nm` ≤ 0 or not finite: `rate_limit` unchanged.
 pub fn gyroscopic_rate_limit(rate_limit: &Vector3<f64>, h_rw_nms: f64, gyro_torque_nm: f64) -> Vector3<f64> {
-    if !(gyro_torque_nm > 0.0 && gyro_torque_nm.is_finite()) || h_rw_nms == 0.0 || !h_rw_nms.is_finite() {
+    if !(gyro_torque_nm > 0.0 && gyro_torque_nm.is_finite() && h_rw_nms.is_finite()) {
         return *rate_limit;
     }
+    // h = 0: w = +∞, the limits unchanged
     let w = gyro_torque_nm / h_rw_nms.abs();
     Vector3::new(rate_limit.x.min(w), rate_limit.y.min(w), rate_limit.z)
 }
@@ -223,8 +224,7 @@ pub fn dump_momentum_vector(
 ) -> Allocation {
     let (m, tau_mtq) = match b_b_t {
         Some(b) if b.norm_squared() > 0.0 && b.iter().all(|x| x.is_finite()) => {
-            let m =
-                (k_u * dh.cross(b) / b.norm_squared()).map(|x| x.clamp(-lim.mtq_max_am2, lim.mtq_max_am2));
+            let m = clamp_each_axis(&(k_u * dh.cross(b) / b.norm_squared()), lim.mtq_max_am2);
             (m, m.cross(b))
         }
         _ => (Vector3::zeros(), Vector3::zeros()),
