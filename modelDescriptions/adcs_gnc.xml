@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{df9a626b-05bf-5e6a-91b2-c054b65d3d48}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{6c4ed04e-bb70-5316-aadb-50ed10680d4a}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_gnc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -443,195 +443,203 @@
       <Real start="0.5" unit="s" min="0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="detumble_wheel_gain" valueReference="94" description="Wheel-assisted detumbling: in DETUMBLE the wheel torque is k_w omega_z,est (the body feels -k_w omega_z), once the MEKF rate 3 sigma &lt; mekf_converged_rate; 0 = wheel idle (plain B-dot)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="5" unit="N.m.s/rad" min="0"/>
+    <ScalarVariable name="bdot_rate_estimate" valueReference="94" description="Once the MEKF rate has converged the B-dot takes d(b/|b|)/dt = (b/|b|) x omega_est, not the filtered derivative (which also holds the field&apos;s own turn along the orbit); false = the filtered derivative throughout" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="detumble_wheel_h_max" valueReference="95" description="Momentum budget of the wheel assist in DETUMBLE: it never drives |h_rw| beyond this (&lt;= rw_h_max)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4" unit="N.m.s" min="0"/>
+    <ScalarVariable name="detumble_wheel_gain" valueReference="95" description="Wheel-assisted detumbling: in DETUMBLE the wheel torque is k_w omega_z,est (the body feels -k_w omega_z), once the MEKF rate 3 sigma &lt; mekf_converged_rate; 0 = wheel idle (plain B-dot)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="5" unit="N.m.s/rad" min="0"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="detumble_assist_h[1]" valueReference="96" description="(H0, H1): the assist gets detumble_wheel_h_max * clamp((H - H0)/(H1 - H0), 0, 1) of the system momentum H at the first converged rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="8" unit="N.m.s" min="0"/>
+    <ScalarVariable name="detumble_wheel_h_max" valueReference="96" description="Momentum budget of the wheel assist in DETUMBLE: it never drives |h_rw| beyond this (&lt;= rw_h_max)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="detumble_assist_h[2]" valueReference="97" description="(H0, H1): the assist gets detumble_wheel_h_max * clamp((H - H0)/(H1 - H0), 0, 1) of the system momentum H at the first converged rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="12" unit="N.m.s" min="0"/>
+    <ScalarVariable name="detumble_assist_h[1]" valueReference="97" description="(H0, H1): the assist gets detumble_wheel_h_max * clamp((H - H0)/(H1 - H0), 0, 1) of the system momentum H at the first converged rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="8" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="kp[1]" valueReference="98" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.04" unit="N.m/rad"/>
+    <ScalarVariable name="detumble_assist_h[2]" valueReference="98" description="(H0, H1): the assist gets detumble_wheel_h_max * clamp((H - H0)/(H1 - H0), 0, 1) of the system momentum H at the first converged rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="12" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="kp[2]" valueReference="99" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="kp[1]" valueReference="99" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.04" unit="N.m/rad"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="kp[3]" valueReference="100" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.16" unit="N.m/rad"/>
+    <ScalarVariable name="kp[2]" valueReference="100" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.04" unit="N.m/rad"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="kd[1]" valueReference="101" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3.3" unit="N.m.s/rad"/>
+    <ScalarVariable name="kp[3]" valueReference="101" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.16" unit="N.m/rad"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="kd[2]" valueReference="102" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="kd[1]" valueReference="102" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
       <Real start="3.3" unit="N.m.s/rad"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="kd[3]" valueReference="103" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6" unit="N.m.s/rad"/>
+    <ScalarVariable name="kd[2]" valueReference="103" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3.3" unit="N.m.s/rad"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="pointing_rate_limit[1]" valueReference="104" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="kd[3]" valueReference="104" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6" unit="N.m.s/rad"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="pointing_rate_limit[2]" valueReference="105" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pointing_rate_limit[1]" valueReference="105" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="pointing_rate_limit[3]" valueReference="106" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.005" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="pointing_rate_limit[2]" valueReference="106" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="slew_accel[1]" valueReference="107" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3e-6" unit="rad/s2"/>
+    <ScalarVariable name="pointing_rate_limit[3]" valueReference="107" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.005" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="slew_accel[2]" valueReference="108" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="slew_accel[1]" valueReference="108" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
       <Real start="3e-6" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="slew_accel[3]" valueReference="109" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="rad/s2"/>
+    <ScalarVariable name="slew_accel[2]" valueReference="109" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3e-6" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 111 -->
-    <ScalarVariable name="ff_gravity_gradient" valueReference="110" description="Feed forward the modelled gravity-gradient torque in POINTING" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="slew_accel[3]" valueReference="110" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="ff_gyroscopic" valueReference="111" description="Feed forward the gyroscopic torque w x (J w + h z) in POINTING" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ff_gravity_gradient" valueReference="111" description="Feed forward the modelled gravity-gradient torque in POINTING" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="handover_rate" valueReference="112" description="DETUMBLE -&gt; POINTING threshold on the estimated rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.005" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="ff_gyroscopic" valueReference="112" description="Feed forward the gyroscopic torque w x (J w + h z) in POINTING" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="handover_dwell" valueReference="113" description="Time the estimated rate must stay below handover_rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="30" unit="s" min="0"/>
+    <ScalarVariable name="handover_rate" valueReference="113" description="DETUMBLE -&gt; POINTING threshold on the estimated rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.005" unit="rad/s" displayUnit="deg/s" min="0"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="pointing_exit_rate" valueReference="114" description="POINTING -&gt; DETUMBLE fallback when the estimated rate exceeds it" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.05" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="handover_dwell" valueReference="114" description="Time the estimated rate must stay below handover_rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="30" unit="s" min="0"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="mtq_max" valueReference="115" description="Magnetorquer limit known onboard, per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="30" unit="A.m2" min="0"/>
+    <ScalarVariable name="pointing_exit_rate" valueReference="115" description="POINTING -&gt; DETUMBLE fallback when the estimated rate exceeds it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.05" unit="rad/s" displayUnit="deg/s" min="0"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="rw_torque_max" valueReference="116" description="Wheel torque limit known onboard" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0265" unit="N.m" displayUnit="mN.m" min="0"/>
+    <ScalarVariable name="mtq_max" valueReference="116" description="Magnetorquer limit known onboard, per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="30" unit="A.m2" min="0"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="rw_h_max" valueReference="117" description="Wheel momentum limit known onboard" causality="parameter" variability="fixed" initial="exact">
-      <Real start="18" unit="N.m.s" min="0"/>
+    <ScalarVariable name="rw_torque_max" valueReference="117" description="Wheel torque limit known onboard" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0265" unit="N.m" displayUnit="mN.m" min="0"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="unload_gain" valueReference="118" description="Magnetic unloading gain k_u of -k_u (h_rw - h_target)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="1/s" min="0"/>
+    <ScalarVariable name="rw_h_max" valueReference="118" description="Wheel momentum limit known onboard" causality="parameter" variability="fixed" initial="exact">
+      <Real start="18" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="unload_h_target" valueReference="119" description="Wheel momentum the unloading drives to" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="N.m.s"/>
+    <ScalarVariable name="unload_gain" valueReference="119" description="Magnetic unloading gain k_u of -k_u (h_rw - h_target)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.002" unit="1/s" min="0"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="alloc_wheel_weight" valueReference="120" description="Weight of the unloading wish against an exact body torque in the allocation" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="1" min="0"/>
+    <ScalarVariable name="unload_h_target" valueReference="120" description="Wheel momentum the unloading drives to" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="N.m.s"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="slew_angle" valueReference="121" description="POINTING slews (allocation weight alloc_slew_weight) from an attitude error above this until it is below a tenth of it" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.17453292519943295" unit="rad" displayUnit="deg" min="0"/>
+    <ScalarVariable name="alloc_wheel_weight" valueReference="121" description="Weight of the unloading wish against an exact body torque in the allocation" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="alloc_slew_weight" valueReference="122" description="Allocation weight of the unloading wish during the slew (above alloc_wheel_weight: the wheel gathers less momentum)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="1" min="0"/>
+    <ScalarVariable name="slew_angle" valueReference="122" description="POINTING slews (allocation weight alloc_slew_weight) from an attitude error above this until it is below half of it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.17453292519943295" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="slew_gyro_torque" valueReference="123" description="Gyroscopic torque |h_rw| w_xy the slew may ask of the magnetorquers: the X/Y rate command stays below this / |h_rw| (0: off)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0003" unit="N.m" min="0"/>
+    <ScalarVariable name="alloc_slew_weight" valueReference="123" description="Allocation weight of the unloading wish during the slew (above alloc_wheel_weight: the wheel gathers less momentum)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="pointing_unload_h" valueReference="124" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.3" unit="N.m.s" min="0"/>
+    <ScalarVariable name="slew_gyro_torque" valueReference="124" description="Gyroscopic torque |h_rw| w_xy the slew may ask of the magnetorquers: the X/Y rate command stays below this / |h_rw| (0: off)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0003" unit="N.m" min="0"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="orbit_a" valueReference="125" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
+    <ScalarVariable name="pointing_unload_h" valueReference="125" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="orbit_i" valueReference="126" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="orbit_a" valueReference="126" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="field_model" valueReference="127" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="0" max="1"/>
+    <ScalarVariable name="orbit_i" valueReference="127" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="field_g10" valueReference="128" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-29404.8" unit="nT"/>
+    <ScalarVariable name="field_model" valueReference="128" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="field_g11" valueReference="129" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1450.9" unit="nT"/>
+    <ScalarVariable name="field_g10" valueReference="129" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-29404.8" unit="nT"/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="field_h11" valueReference="130" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4652.5" unit="nT"/>
+    <ScalarVariable name="field_g11" valueReference="130" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1450.9" unit="nT"/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="st_sigma" valueReference="131" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
+    <ScalarVariable name="field_h11" valueReference="131" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4652.5" unit="nT"/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="mag_sigma" valueReference="132" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
+    <ScalarVariable name="st_sigma" valueReference="132" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="mekf_use_mag" valueReference="133" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="mag_sigma" valueReference="133" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
     </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="mekf_q_att" valueReference="134" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-14" unit="1" min="0"/>
-    </ScalarVariable>
-    <!-- index 136 -->
-    <ScalarVariable name="mekf_q_rate" valueReference="135" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-13" unit="1" min="0"/>
-    </ScalarVariable>
-    <!-- index 137 -->
-    <ScalarVariable name="mekf_p0_att" valueReference="136" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
-    </ScalarVariable>
-    <!-- index 138 -->
-    <ScalarVariable name="mekf_p0_rate" valueReference="137" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
-    </ScalarVariable>
-    <!-- index 139 -->
-    <ScalarVariable name="mekf_gravity_gradient" valueReference="138" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_use_mag" valueReference="134" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="mekf_q_att" valueReference="135" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-14" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="mekf_q_rate" valueReference="136" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-13" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="mekf_p0_att" valueReference="137" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="mekf_p0_rate" valueReference="138" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
+    </ScalarVariable>
     <!-- index 140 -->
-    <ScalarVariable name="mekf_converged_att" valueReference="139" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
+    <ScalarVariable name="mekf_gravity_gradient" valueReference="139" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 141 -->
-    <ScalarVariable name="mekf_converged_rate" valueReference="140" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="mekf_inertia_sigma" valueReference="140" description="Relative 1 sigma of the inertia the MEKF knows: adds (sigma |omega|^2)^2 * 0.2 s to mekf_q_rate (the acceleration error of a wrong inertia)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.05" unit="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 142 -->
-    <ScalarVariable name="mekf_reinit_angle" valueReference="141" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_converged_att" valueReference="141" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
+    </ScalarVariable>
+    <!-- index 143 -->
+    <ScalarVariable name="mekf_converged_rate" valueReference="142" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable name="mekf_reinit_angle" valueReference="143" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
   </ModelVariables>

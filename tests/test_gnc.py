@@ -509,7 +509,10 @@ class Truth:
 
 
 R_N_FIXED = 6878e3 * np.array([np.cos(np.radians(30)), 0.0, np.sin(np.radians(30))])
-SYNTH_PARAMS = dict(field_model=0)  # the onboard field is then the truth's (aligned dipole)
+# the onboard field is then the truth's (aligned dipole), and the truth's inertia is the GNC's
+# own: no inertia-knowledge noise in the MEKF (mekf_inertia_sigma; its own test is
+# tracks_a_tumble_with_a_wrong_inertia in fmus/adcs_gnc/src/mekf.rs)
+SYNTH_PARAMS = dict(field_model=0, mekf_inertia_sigma=0.0)
 
 
 def fly(truth, duration, params=None, st_sigma=10 * ARCSEC, mag_sigma=5e-9, events=True, hook=None):

@@ -83,6 +83,17 @@ pub fn bdot_dipole(
     }
 }
 
+/// d(b̂)/dt in body axes made by the body's rate alone, b̂ × ω (dA/dt = −[ω×]A on a field
+/// fixed in N): the B-dot's derivative from a rate estimate, without the field's own turn
+/// along the orbit (≈ 2n) that the measured derivative also holds. Zero for a zero field.
+pub fn bhat_rate_from_omega(b_b_t: &Vector3<f64>, omega_bn_b: &Vector3<f64>) -> Vector3<f64> {
+    let nb = b_b_t.norm();
+    if !(nb > 0.0) {
+        return Vector3::zeros();
+    }
+    (b_b_t / nb).cross(omega_bn_b)
+}
+
 /// Clamps each component of `m` to ±`limit` on its own (signs kept, direction not): the
 /// saturation of the B-dot and of the momentum dump, bang-bang per axis when saturated.
 pub fn clamp_each_axis(m: &Vector3<f64>, limit: f64) -> Vector3<f64> {
@@ -209,6 +220,30 @@ mod tests {
                 assert!(m.amax() <= 30.0 + 1e-12);
             }
         }
+    }
+
+    /// Truth: the kinematics dA/dt = −[ω×]A at constant ω, A(t) = exp(−[ωt×])A₀ in closed form
+    /// (`dcm_from_rotation_vector`), on a field fixed in N: the central difference of
+    /// b̂_B(t) = A(t)b̂_N over ±1e-4 s equals `bhat_rate_from_omega` to 1e-10 (its error h²‖ω‖³/6 ≤ 1.3e-11
+    /// for ‖ω‖ ≤ 0.21 rad/s);
+    /// and the B-dot on it dissipates. A zero field gives zero.
+    #[test]
+    fn bhat_rate_is_the_kinematics_of_a_fixed_field() {
+        use adcs_core::attitude::dcm_from_rotation_vector;
+        let b_n = Vector3::new(2e-5, -1e-5, 3e-5);
+        let a0 = dcm_from_rotation_vector(&Vector3::new(0.4, -1.1, 2.0));
+        for i in 0..20 {
+            let f = i as f64;
+            let w = Vector3::new((0.3 * f).sin(), (0.7 * f).cos(), (1.1 * f).sin()) * 0.12;
+            let bhat_b = |t: f64| (dcm_from_rotation_vector(&(w * t)) * a0 * b_n).normalize();
+            let h = 1e-4;
+            let fd = (bhat_b(h) - bhat_b(-h)) / (2.0 * h);
+            let got = bhat_rate_from_omega(&(a0 * b_n), &w);
+            assert!((got - fd).norm() < 1e-10, "{got:?} vs {fd:?}");
+            let m = bdot_dipole(0.25, &(a0 * b_n), &got, 30.0);
+            assert!(w.dot(&m.cross(&(a0 * b_n))) <= 1e-30);
+        }
+        assert_eq!(bhat_rate_from_omega(&Vector3::zeros(), &Vector3::x()), Vector3::zeros());
     }
 
     /// Truth: the B-dot's saturation is a clamp of each axis on its own — an unsaturated

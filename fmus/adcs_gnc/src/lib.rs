@@ -42,7 +42,7 @@ pub const MAG_MIN_T: f64 = 1e-7;
 /// The momentum dump before the slew stops after this many orbits even if incomplete.
 pub const DUMP_MAX_ORBITS: f64 = 2.0;
 /// The slew (`slew_angle`) ends once the attitude error is below this fraction of `slew_angle`.
-pub const SLEW_EXIT_FRACTION: f64 = 0.1;
+pub const SLEW_EXIT_FRACTION: f64 = 0.5;
 /// Star vectors whose norm differs from 1 by more than this are refused.
 pub const UNIT_TOL: f64 = 1e-3;
 
@@ -282,6 +282,7 @@ impl Gnc {
             let inp = DynamicsInput {
                 inertia: &self.params.inertia_b_kg_m2,
                 inertia_inv: &self.inertia_inv,
+                inertia_rel_sigma: self.params.mekf_inertia_sigma,
                 m_cmd_b_am2: self.m_cmd_b_am2,
                 b_n_hold_t: self.b_n_hold_t,
                 rw_torque_nm: self.rw_torque_cmd_nm,
@@ -562,15 +563,21 @@ impl Gnc {
         let mut tau_demand = Vector3::zeros();
         let (m, rw) = match self.modes.mode {
             Mode::Detumble => {
+                // wheel assist and the rate form of the B-dot: only on a converged rate
+                // estimate (measurements only)
+                let converged = self.mekf.initialised
+                    && self.mekf.rate_3sigma_rad_s() < self.params.mekf_converged_rate_rad_s;
                 let m = match field {
                     Some(b) => {
-                        bdot::bdot_dipole(self.bdot_gain_nms, &b, &self.deriv.y, lim.mtq_max_am2)
+                        let bhat_dot = if converged && self.params.bdot_rate_estimate {
+                            bdot::bhat_rate_from_omega(&b, &(self.params.inertia_b_kg_m2 * self.mekf.omega_bn_b / 62.45))
+                        } else {
+                            self.deriv.y
+                        };
+                        bdot::bdot_dipole(self.bdot_gain_nms, &b, &bhat_dot, lim.mtq_max_am2)
                     }
                     None => Vector3::zeros(),
                 };
-                // wheel assist: only on a converged rate estimate (measurements only)
-                let converged = self.mekf.initialised
-                    && self.mekf.rate_3sigma_rad_s() < self.params.mekf_converged_rate_rad_s;
                 if converged && self.assist_budget_nms.is_none() {
                     self.assist_budget_nms = Some(self.wheel_assist_budget());
                 }
@@ -623,6 +630,11 @@ impl Gnc {
                             format!("t = {t:.3} s: POINTING: slew ends, attitude error {:.3} deg < slew_angle · {SLEW_EXIT_FRACTION} = {:.3} deg", err.to_degrees(), SLEW_EXIT_FRACTION * p.slew_angle_rad.to_degrees())
                         });
                         self.slewing = slewing;
+                        if !slewing {
+                            // near the target the wheel's momentum lies along ẑ_T: keep what it
+                            // holds rather than unload it against the attitude (see `kept_nms`)
+                            self.kept_nms = Some(self.momentum_to_keep());
+                        }
                     }
                     // during the slew the weight of the unloading wish grows steeply with the
                     // wheel's excess momentum (x = Δh / pointing_unload_h): 2× at x = 1, 17× at 2,
@@ -804,6 +816,28 @@ mod tests {
         g.kept_nms = Some(2.0);
         assert!((g.dump_threshold_nms() - 0.06).abs() < 1e-15);
         assert!(g.momentum_to_dump().0.norm() < 1e-12);
+    }
+
+    /// Truth: the slew's hysteresis [slew_angle/2, slew_angle] = [5°, 10°] by hand, and what the
+    /// wheel keeps re-decided when the slew ends: 6° about X (above 5°) stays in the slew with
+    /// the handover's k = 0; 4° leaves it and keeps the wheel's 1 N m s, which lies along ẑ_T
+    /// within cos 4°: k = ΔH·ẑ_T = 1·cos 4° (f = 1), exact to 1e-12.
+    #[test]
+    fn slew_ends_below_half_the_slew_angle_and_keeps_the_wheel_momentum() {
+        let rot_x = |deg: f64| {
+            let half = (deg.to_radians()) / 2.0;
+            Quat(nalgebra::Vector4::new(half.sin(), 0.0, 0.0, half.cos()))
+        };
+        for (deg, still_slewing) in [(6.0, true), (4.0, false)] {
+            let mut g = gnc_at(rot_x(deg), 1.0);
+            g.modes.mode = Mode::Pointing;
+            g.slewing = true;
+            g.kept_nms = Some(0.0);
+            g.command(100.0);
+            assert_eq!(g.slewing, still_slewing, "{deg} deg");
+            let want = if still_slewing { 0.0 } else { deg.to_radians().cos() };
+            assert!((g.kept_nms.unwrap() - want).abs() < 1e-12, "{deg} deg: {:?}", g.kept_nms);
+        }
     }
 
     /// Truth: the budget rule b·clamp((H − H₀)/(H₁ − H₀), 0, 1) with b = 2.5, (H₀, H₁) = (5, 7.5)

@@ -50,6 +50,21 @@ const SUBSTEP_SLACK: f64 = 1e-9;
 
 /// ⌈h / MAX_SUBSTEP_S⌉ (at least 1, with `SUBSTEP_SLACK`): the number of equal propagation
 /// sub-steps over `h` seconds.
+/// Correlation time given to the angular-acceleration error of an inaccurate inertia: the
+/// star tracker's update interval (5 Hz) [s].
+pub const INERTIA_NOISE_TIME_S: f64 = 0.2;
+
+/// Spectral density [rad²/s³] added to `mekf_q_rate` for an inertia known to a relative 1σ
+/// `sigma`: the error δJ makes an angular-acceleration error of order J⁻¹(ω × δJ ω) ~ σ‖ω‖²,
+/// nearly constant over a star update; treated as white noise it needs q = (σ‖ω‖²)² τ to grow
+/// the rate error as much over τ = [`INERTIA_NOISE_TIME_S`]. At 0.1 rad/s and σ = 0.05 it is
+/// 5e-8 (against `mekf_q_rate` 1e-13); below 1e-3 rad/s (pointing) under 5e-16.
+#[inline]
+fn inertia_rate_noise(sigma: f64, w: &Vector3<f64>) -> f64 {
+    let a = sigma * w.norm_squared();
+    a * a * INERTIA_NOISE_TIME_S
+}
+
 fn substep_count(h: f64) -> usize {
     (h / MAX_SUBSTEP_S * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as usize
 }
@@ -59,6 +74,9 @@ fn substep_count(h: f64) -> usize {
 pub struct DynamicsInput<'a> {
     pub inertia: &'a Matrix3<f64>,
     pub inertia_inv: &'a Matrix3<f64>,
+    /// Relative 1σ of the inertia knowledge (`mekf_inertia_sigma`): adds the rate-dependent
+    /// process noise of [`inertia_rate_noise`] to `mekf_q_rate`.
+    pub inertia_rel_sigma: f64,
     /// Commanded dipole, held over the interval [A m²].
     pub m_cmd_b_am2: Vector3<f64>,
     /// Field in N used for the magnetic torque (the last measurement rotated with A_ref) [T].
@@ -316,14 +334,15 @@ impl Mekf {
         let n = substep_count(h);
         let dt = h / n as f64;
         let gg = GravityGradient::of(inp.r_n_m);
-        let q_aa = q_att * dt + q_rate * dt * dt * dt / 3.0;
-        let q_aw = 0.5 * q_rate * dt * dt;
-        let q_ww = q_rate * dt;
         let h_at = |t: f64| inp.h_rw0_nms + inp.rw_torque_nm * t;
         let mut q = self.q_bn.0;
         let mut w = self.omega_bn_b;
         for k in 0..n {
             let t0 = k as f64 * dt;
+            let q_w = q_rate + inertia_rate_noise(inp.inertia_rel_sigma, &w);
+            let q_aa = q_att * dt + q_w * dt * dt * dt / 3.0;
+            let q_aw = 0.5 * q_w * dt * dt;
+            let q_ww = q_w * dt;
             // covariance with the linearisation at the start of the sub-step
             let phi = Self::phi(inp, &gg, &Quat(q), &w, h_at(t0), dt);
             self.p = congruence(&phi, &self.p, q_aa, q_aw, q_ww);
@@ -528,11 +547,12 @@ mod tests {
                 let f = f_matrix(inp, &Quat(q), &w, h_at(t0)) * dt;
                 let phi = Matrix6::identity() + f + 0.5 * f * f;
                 let mut qd = Matrix6::zeros();
+                let q_w = q_rate + inertia_rate_noise(inp.inertia_rel_sigma, &w);
                 for i in 0..3 {
-                    qd[(i, i)] = q_att * dt + q_rate * dt * dt * dt / 3.0;
-                    qd[(i, i + 3)] = 0.5 * q_rate * dt * dt;
-                    qd[(i + 3, i)] = 0.5 * q_rate * dt * dt;
-                    qd[(i + 3, i + 3)] = q_rate * dt;
+                    qd[(i, i)] = q_att * dt + q_w * dt * dt * dt / 3.0;
+                    qd[(i, i + 3)] = 0.5 * q_w * dt * dt;
+                    qd[(i + 3, i)] = 0.5 * q_w * dt * dt;
+                    qd[(i + 3, i + 3)] = q_w * dt;
                 }
                 let p = phi * m.p * phi.transpose() + qd;
                 m.p = 0.5 * (p + p.transpose());
@@ -599,6 +619,7 @@ mod tests {
             let inp = DynamicsInput {
                 inertia: &inertia,
                 inertia_inv: &inertia_inv,
+                inertia_rel_sigma: 0.05,
                 m_cmd_b_am2: Vector3::new(3.0, -2.0, 1.0),
                 b_n_hold_t: Vector3::new(2e-5, -1e-5, 3e-5),
                 rw_torque_nm: 1e-3,
@@ -688,18 +709,7 @@ mod tests {
         while t < t_end {
             // truth, RK4 at 0.01 s
             for _ in 0..10 {
-                let dt = 0.01;
-                let wd = |w: &Vector3<f64>| inertia_inv * (-w.cross(&(inertia * w)));
-                let ad = |a: &Matrix3<f64>, w: &Vector3<f64>| -skew(w) * a;
-                let (k1a, k1w) = (ad(&a_true, &w_true), wd(&w_true));
-                let (a2, w2) = (a_true + 0.5 * dt * k1a, w_true + 0.5 * dt * k1w);
-                let (k2a, k2w) = (ad(&a2, &w2), wd(&w2));
-                let (a3, w3) = (a_true + 0.5 * dt * k2a, w_true + 0.5 * dt * k2w);
-                let (k3a, k3w) = (ad(&a3, &w3), wd(&w3));
-                let (a4, w4) = (a_true + dt * k3a, w_true + dt * k3w);
-                let (k4a, k4w) = (ad(&a4, &w4), wd(&w4));
-                a_true += dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
-                w_true += dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+                (a_true, w_true) = torque_free_rk4(&a_true, &w_true, &inertia, &inertia_inv, 0.01);
             }
             t += h;
             step += 1;
@@ -712,6 +722,7 @@ mod tests {
             let inp = DynamicsInput {
                 inertia: &inertia,
                 inertia_inv: &inertia_inv,
+                inertia_rel_sigma: 0.05,
                 m_cmd_b_am2: Vector3::zeros(),
                 b_n_hold_t: Vector3::zeros(),
                 rw_torque_nm: 0.0,
@@ -751,5 +762,93 @@ mod tests {
         eprintln!("MEKF synthetic: attitude error p99.73 = {ae:.2e} deg, rate error p99.73 = {re:.2e} rad/s");
         assert!(ae < 0.01, "attitude error {ae} deg");
         assert!(re < 1e-5, "rate error {re} rad/s");
+    }
+
+    /// One RK4 step of the torque-free rigid body, DCM kinematics dA/dt = −[ω×]A and Euler's
+    /// equations J ω̇ = −ω × Jω: the independent truth of the tests below.
+    fn torque_free_rk4(
+        a: &Matrix3<f64>,
+        w: &Vector3<f64>,
+        inertia: &Matrix3<f64>,
+        inertia_inv: &Matrix3<f64>,
+        dt: f64,
+    ) -> (Matrix3<f64>, Vector3<f64>) {
+        let wd = |w: &Vector3<f64>| inertia_inv * (-w.cross(&(inertia * w)));
+        let ad = |a: &Matrix3<f64>, w: &Vector3<f64>| -skew(w) * a;
+        let (k1a, k1w) = (ad(a, w), wd(w));
+        let (a2, w2) = (a + 0.5 * dt * k1a, w + 0.5 * dt * k1w);
+        let (k2a, k2w) = (ad(&a2, &w2), wd(&w2));
+        let (a3, w3) = (a + 0.5 * dt * k2a, w + 0.5 * dt * k2w);
+        let (k3a, k3w) = (ad(&a3, &w3), wd(&w3));
+        let (a4, w4) = (a + dt * k3a, w + dt * k3w);
+        let (k4a, k4w) = (ad(&a4, &w4), wd(&w4));
+        (
+            a + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a),
+            w + dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w),
+        )
+    }
+
+    /// Largest attitude error [rad] and rate error [rad/s] of a filter that knows the nominal
+    /// inertia diag(62.46, 81.04, 62.45) while the body tumbles at 0.105 rad/s with the
+    /// inertia of campaign run 841 (+6.8 %, −8.9 %, −4.8 %), torque-free, integrated here at
+    /// 0.01 s; star updates as in MISSION.md (4 stars near +Z_B, 10″, 5 Hz), from 20 s to 300 s.
+    fn tumble_with_wrong_inertia(inertia_rel_sigma: f64) -> (f64, f64) {
+        let j_nom = Matrix3::from_diagonal(&Vector3::new(62.46, 81.04, 62.45));
+        let j_nom_inv = j_nom.try_inverse().unwrap();
+        let j_true = Matrix3::from_diagonal(&Vector3::new(66.71, 73.80, 59.45));
+        let j_true_inv = j_true.try_inverse().unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(841);
+        let cat: Vec<Vector3<f64>> = (0..3000).map(|_| gauss3(&mut rng).normalize()).collect();
+        let sigma_st = 10.0 * crate::params::ARCSEC;
+        let (mut a_true, mut w_true) = (Matrix3::identity(), Vector3::new(-0.049, 0.088, -0.029));
+        let mut f = Mekf::default();
+        // started as the GNC starts it: from the stars' attitude, rate 0, the default P₀
+        f.initialise(Quat::from_dcm(&a_true), Vector3::zeros(), 1e-2, 0.2);
+        let (mut worst_att, mut worst_rate) = (0.0f64, 0.0f64);
+        for step in 1..=3000 {
+            for _ in 0..10 {
+                (a_true, w_true) = torque_free_rk4(&a_true, &w_true, &j_true, &j_true_inv, 0.01);
+            }
+            let inp = DynamicsInput {
+                inertia: &j_nom,
+                inertia_inv: &j_nom_inv,
+                inertia_rel_sigma,
+                m_cmd_b_am2: Vector3::zeros(),
+                b_n_hold_t: Vector3::zeros(),
+                rw_torque_nm: 0.0,
+                h_rw0_nms: 0.0,
+                r_n_m: None,
+            };
+            f.propagate(&inp, 0.1, 1e-14, 1e-13);
+            if step % 2 == 0 {
+                let bore = a_true.transpose() * Vector3::z();
+                for v in cat.iter().filter(|v| v.dot(&bore) > 30f64.to_radians().cos()).take(4) {
+                    let s = a_true * v;
+                    let e = gauss3(&mut rng) * sigma_st;
+                    f.update_vector(&(s + (e - s * s.dot(&e))).normalize(), v, sigma_st).unwrap();
+                }
+            }
+            if step >= 200 {
+                worst_att = worst_att.max(principal_angle(&f.a_bn(), &a_true));
+                worst_rate = worst_rate.max((f.omega_bn_b - w_true).norm());
+            }
+        }
+        (worst_att, worst_rate)
+    }
+
+    /// Truth: an independent torque-free integration with the true (dispersed) inertia. With
+    /// the inertia noise of `mekf_inertia_sigma` = 0.05 the filter follows a 0.105 rad/s
+    /// tumble whose J it knows 9 % wrong: attitude error < 0.05° (the GNC re-initialises above
+    /// `mekf_reinit_angle`, 2.9°) and rate error < 2e-3 rad/s (2 % of the rate) from 20 s on. Without it
+    /// (σ = 0, only `mekf_q_rate` = 1e-13) the same filter is overconfident and drifts past
+    /// the re-initialisation angle (what campaign run 841 did 49 times in its first 2500 s).
+    #[test]
+    fn tracks_a_tumble_with_a_wrong_inertia() {
+        let (att, rate) = tumble_with_wrong_inertia(0.05);
+        eprintln!("tumble, sigma_J = 0.05: attitude error max {:.2e} deg, rate error max {rate:.2e} rad/s", att.to_degrees());
+        assert!(att.to_degrees() < 0.05 && rate < 2e-3, "{att} rad, {rate} rad/s");
+        let (att0, rate0) = tumble_with_wrong_inertia(0.0);
+        eprintln!("tumble, sigma_J = 0: attitude error max {:.2e} deg, rate error max {rate0:.2e} rad/s", att0.to_degrees());
+        assert!(att0 > 0.05, "without the inertia noise the filter should drift: {att0} rad");
     }
 }

@@ -23,6 +23,12 @@ pub struct GncParams {
     pub bdot_gain_nms: f64,
     /// `bdot_tau` — time constant τ of the filtered derivative s/(τs + 1) [s].
     pub bdot_tau_s: f64,
+    /// `bdot_rate_estimate` — once the MEKF's rate estimate has converged, the B-dot takes
+    /// d(b̂)/dt = b̂ × ω_est, the part of the change of b̂ that the body's rate makes, instead
+    /// of the filtered derivative of the measured b̂ (which also holds the field's own turn
+    /// along the orbit, ≈ 2n, as much as the rate left at the handover); false = the filtered
+    /// derivative throughout (the plain M&C B-dot).
+    pub bdot_rate_estimate: bool,
     /// `detumble_wheel_gain` — k_w of the wheel-assisted detumbling in DETUMBLE: the wheel
     /// damps the estimated body rate about +Z_B, ḣ = k_w ω_z,est (the body feels −k_w ω_z)
     /// [N m s/rad]; 0 = off (plain B-dot, wheel idle).
@@ -72,7 +78,7 @@ pub struct GncParams {
     /// body torque (see `pointing::allocate`); a large value gives the plain scheme [1].
     pub alloc_wheel_weight: f64,
     /// `slew_angle` — POINTING slews (allocation weight `alloc_slew_weight`) while the attitude
-    /// error exceeds this; it enters the slew above it and leaves below a tenth of it
+    /// error exceeds this; it enters the slew above it and leaves below half of it
     /// (`SLEW_EXIT_FRACTION`) [rad].
     pub slew_angle_rad: f64,
     /// `alloc_slew_weight` — μ of the allocation during the slew: larger than
@@ -114,6 +120,10 @@ pub struct GncParams {
     pub mekf_p0_rate_rad_s: f64,
     /// `mekf_gravity_gradient` — include the gravity-gradient torque in the MEKF model.
     pub mekf_gravity_gradient: bool,
+    /// `mekf_inertia_sigma` — relative 1σ of the inertia the MEKF knows: adds
+    /// (σ‖ω‖²)²·0.2 s to `mekf_q_rate` (the acceleration error of a wrong J grows with ‖ω‖²;
+    /// without it the filter diverges at tumbling rates when J is 10 % off) [1].
+    pub mekf_inertia_sigma: f64,
     /// `mekf_converged_att` — handover needs 3√(tr P_αα) below this [rad].
     pub mekf_converged_att_rad: f64,
     /// `mekf_converged_rate` — handover needs 3√(tr P_ωω) below this [rad/s].
@@ -130,6 +140,7 @@ impl Default for GncParams {
             a_target_bn: Matrix3::identity(),
             bdot_gain_nms: 0.0,
             bdot_tau_s: 0.5,
+            bdot_rate_estimate: true,
             detumble_wheel_gain_nms: 5.0,
             detumble_wheel_h_max_nms: 4.0,
             detumble_assist_h_nms: [8.0, 12.0],
@@ -166,6 +177,7 @@ impl Default for GncParams {
             mekf_p0_att_rad: 1e-2,
             mekf_p0_rate_rad_s: 0.2,
             mekf_gravity_gradient: true,
+            mekf_inertia_sigma: 0.05,
             mekf_converged_att_rad: 1e-3,
             mekf_converged_rate_rad_s: 1e-3,
             mekf_reinit_angle_rad: 0.05,
@@ -378,6 +390,13 @@ impl GncParams {
         positive("mag_sigma", self.mag_sigma_t, "T")?;
         positive("mekf_q_att", self.mekf_q_att_rad2_s, "rad²/s")?;
         positive("mekf_q_rate", self.mekf_q_rate_rad2_s3, "rad²/s³")?;
+        non_negative("mekf_inertia_sigma", self.mekf_inertia_sigma, "")?;
+        if self.mekf_inertia_sigma > 1.0 {
+            return Err(err(
+                "mekf_inertia_sigma",
+                format!("is {:e}; allowed: 0 to 1 (a relative 1 sigma)", self.mekf_inertia_sigma),
+            ));
+        }
         positive("mekf_p0_att", self.mekf_p0_att_rad, "rad")?;
         positive("mekf_p0_rate", self.mekf_p0_rate_rad_s, "rad/s")?;
         positive("mekf_converged_att", self.mekf_converged_att_rad, "rad")?;
@@ -495,5 +514,24 @@ mod tests {
         }
         .validate()
         .is_ok());
+        // the inertia knowledge of the MEKF: a relative 1 sigma in [0, 1]
+        for v in [-0.01, 1.5, f64::NAN, f64::INFINITY] {
+            let e = GncParams {
+                mekf_inertia_sigma: v,
+                ..Default::default()
+            }
+            .validate()
+            .unwrap_err();
+            assert_eq!(e.variable, "mekf_inertia_sigma", "{v}: {e}");
+            assert!(e.to_string().contains(&format!("{v:e}")), "{e}");
+        }
+        for v in [0.0, 1.0] {
+            assert!(GncParams {
+                mekf_inertia_sigma: v,
+                ..Default::default()
+            }
+            .validate()
+            .is_ok());
+        }
     }
 }

@@ -54,14 +54,14 @@ fn assert_pointing_goals(m: &sim::Metrics) {
 /// wheel-assisted detumbling (`detumble_wheel_gain` = 5 N m s/rad, budget
 /// `detumble_wheel_h_max` = 4 N m s scaled by the system momentum: 1.6 N m s for this tip-off)
 /// and the momentum dump before the slew (`pointing_unload_h` = 0.3 N m s). Limits: MISSION.md's
-/// goals — detumbling (‖ω‖ ≤ 0.05 rad/s) ≤ 0.9 orbit (achieved 0.878), ‖ω‖ ≤ 5e-3 rad/s and
-/// handover ≤ 1.75 orbit (1.475 / 1.480); APE < 0.5°, RPE < 0.005 °/s, AD < 0.01°, rate error
+/// goals — detumbling (‖ω‖ ≤ 0.05 rad/s) ≤ 0.9 orbit (achieved 0.858), ‖ω‖ ≤ 5e-3 rad/s and
+/// handover ≤ 1.75 orbit (1.428 / 1.433); APE < 0.5°, RPE < 0.005 °/s, AD < 0.01°, rate error
 /// < 1e-5 rad/s as 99.73th percentiles from 6500 s after the handover. That window start covers
-/// the dump of the ≈ 1.9 N m s body + wheel hold at the handover (2981 s here) and the slew after
-/// it: the APE is last above 0.5° at handover + 3754 s, so the window starts 2746 s after the
-/// settling. The wheel: never at its momentum limit, |h_rw| ≤ 3 N m s (1.83 achieved), the dump
-/// logged and ended; the time to fine pointing (APE ≤ 0.5° for good) ≤ 2.7 orbits (2.142
-/// achieved; 2.453 with the plain B-dot, see `plain_bdot_default_scenario`).
+/// the dump of the ≈ 1.8 N m s body + wheel hold at the handover and the slew after it: the APE
+/// is last above 0.5° at handover + 4552 s, so the window starts 1948 s after the settling. The
+/// wheel: never at its momentum limit, |h_rw| ≤ 3 N m s (1.79 achieved), the dump logged and
+/// ended; the time to fine pointing (APE ≤ 0.5° for good) ≤ 2.7 orbits (2.235 achieved; 2.150
+/// with the plain B-dot, see `plain_bdot_default_scenario`).
 #[test]
 fn default_scenario_meets_goals() {
     let sc = Scenario {
@@ -111,11 +111,11 @@ fn default_scenario_meets_goals() {
 
 /// Truth: as `default_scenario_meets_goals` with the plain B-dot (`detumble_wheel_gain` = 0:
 /// the wheel idle in DETUMBLE). It does NOT reach MISSION.md's 0.9 / 1.75 orbit detumbling goals
-/// on this model (1.006 / 1.824 orbits with the per-axis saturation of the B-dot; 1.242 / 2.022
+/// on this model (1.009 / 1.868 orbits with the per-axis saturation and the rate form of the
+/// B-dot; 1.006 / 1.824 with the filtered derivative throughout; 1.242 / 2.022
 /// when it scaled the dipole, see README "Tuning"): the limits asserted are what it achieves,
 /// with 5 % margin; the wheel holds nothing at the handover, so no momentum dump, and the
-/// pointing goals hold from 4000 s after the handover (APE last above 0.5° at + 3569 s: the
-/// slew of this run starts further from the target than before the B-dot change).
+/// pointing goals hold from 4000 s after the handover (APE last above 0.5° at + 1602 s).
 #[test]
 fn plain_bdot_default_scenario() {
     let sc = Scenario {
