@@ -184,7 +184,9 @@ def test_libcosim_determination_error_is_the_coupling_delay(runs):
     deg(2 h |w(t)|) while the body turns fast: during detumbling (|w| >= 0.02 rad/s, after the
     first 100 s) the ratio AD / deg(2 h |w|) has median 1 +- 0.02, and against the truth of
     two steps earlier the estimate is as good as in our master (99.73 % below 0.05 deg), whose
-    own AD error there is below 0.01 deg."""
+    own AD error there is below 0.02 deg (0.014 deg: while tumbling the MEKF allows for an
+    inertia known to 5 %, mekf_inertia_sigma, which costs accuracy when it is exact; 0.004 deg
+    without that allowance)."""
     r, _ = runs
     t, rec, _ = r["libcosim"]
     a = mat_series(rec, "plant.A_BN")
@@ -198,7 +200,7 @@ def test_libcosim_determination_error_is_the_coupling_delay(runs):
     assert np.percentile(lagged, 99.73) < 0.05, np.percentile(lagged, 99.73)
     tg, rg, _ = r["fmpy Gauss-Seidel"]
     ad_master = angle_series(mat_series(rg, "gnc.A_BN_est"), mat_series(rg, "plant.A_BN"))[sel]
-    assert np.percentile(ad_master, 99.73) < 0.01, np.percentile(ad_master, 99.73)
+    assert np.percentile(ad_master, 99.73) < 0.02, np.percentile(ad_master, 99.73)
 
 
 def test_fmpy_simulate_ssp_falls_short_where_documented(tmp_path):
