@@ -3,6 +3,7 @@ packaged FMUs: validation, call sequence, value references, bad values, independ
 instances and threads, FMU states, reset, memory. Each unit is driven with its default
 parameters and inputs."""
 
+import ctypes
 import subprocess
 import sys
 import threading
@@ -300,6 +301,48 @@ def test_corrupt_serialized_state_is_refused(unit):
         assert "not a serialised FMU state" in u.log_text()
     finally:
         u.slave.freeInstance()
+
+
+def test_altered_serialized_state_is_refused(unit):
+    """Serialised state format 2 carries a CRC-32 of its payload (fmus/fmi2/src/instance.rs): any
+    altered, cut or appended byte is refused with fmi2Error and a message naming the checksums,
+    where format 1 restored a state whose state byte had been rewritten. The unaltered bytes
+    still restore."""
+    u = Unit(unit).init()
+    try:
+        run(u, 3)
+        s = u.slave.getFMUstate()
+        data = bytes(u.slave.serializeFMUstate(s))
+        u.slave.freeFMUstate(s)
+        assert data[:8] == b"ADCSST\x00\x01" and data[8:10] == (2).to_bytes(2, "little")
+        for bad in (data[:-1] + bytes([data[-1] ^ 1]), data[:40] + bytes([data[40] ^ 0x80]) + data[41:],
+                    data + b"\x00", data[:-3]):
+            with pytest.raises(FMICallException):
+                u.slave.deSerializeFMUstate(bad)
+            assert "CRC-32" in u.log_text(), u.log_text()
+        u.slave.freeFMUstate(u.slave.deSerializeFMUstate(data))
+    finally:
+        u.slave.freeInstance()
+
+
+def test_another_units_instance_is_refused(unit):
+    """An instance of another of our units has the same magic; each instance also carries its
+    unit's type tag, so handing it to this unit's fmi2DoStep / fmi2GetReal gives fmi2Error (3),
+    no crash, and both instances go on working."""
+    other = UNITS[(UNITS.index(unit) + 1) % len(UNITS)]
+    a, b = Unit(unit).init(), Unit(other).init()
+    try:
+        status = a.slave.dll.fmi2DoStep(ctypes.c_void_p(b.slave.component), ctypes.c_double(0.0),
+                                        ctypes.c_double(0.1), ctypes.c_int(1))
+        assert status == 3
+        vr = (ctypes.c_uint * 1)(0)
+        out = (ctypes.c_double * 1)()
+        assert a.slave.dll.fmi2GetReal(ctypes.c_void_p(b.slave.component), vr, ctypes.c_size_t(1), out) == 3
+        run(a, 2)
+        run(b, 2)
+    finally:
+        a.free()
+        b.free()
 
 
 def test_reset_returns_to_the_fresh_instance(unit):

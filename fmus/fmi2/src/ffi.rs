@@ -2,7 +2,7 @@
 //! `#[no_mangle] extern "C"` symbols. Every entry checks its pointers, runs the state-machine
 //! check, and catches panics: a panic becomes `fmi2Fatal` and a log line, never an abort.
 
-use crate::instance::{log_raw, Instance, Snapshot, Status, INSTANCE_MAGIC};
+use crate::instance::{log_raw, Instance, Snapshot, Status};
 use crate::model::{InstantiateContext, Model};
 use crate::model_description;
 use crate::resources::resource_dir_from_uri;
@@ -51,9 +51,9 @@ pub unsafe fn with_instance<M: Model>(
         return Status::Error.raw();
     }
     let inst = &mut *(c as *mut Instance<M>);
-    if inst.magic != INSTANCE_MAGIC {
+    if !inst.is_of_this_unit() {
         eprintln!(
-            "{}: {fn_name} called with a pointer that is not a live instance of this FMU (freed or foreign)",
+            "{}: {fn_name} called with a pointer that is not a live instance of this FMU (freed, another unit's or foreign)",
             M::info().model_identifier
         );
         return Status::Error.raw();
@@ -165,7 +165,7 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
         let inst = c as *mut Instance<M>;
-        if (*inst).magic != INSTANCE_MAGIC {
+        if !(*inst).is_of_this_unit() {
             eprintln!("{}: fmi2FreeInstance: not a live instance (already freed?)", M::info().model_identifier);
             return;
         }

@@ -7,6 +7,7 @@ use crate::state_machine::{Call, State};
 use crate::vars::{Causality, Declarations, VarType, Values};
 use fmi_sys::fmi2 as sys;
 use serde::{Deserialize, Serialize};
+use std::any::TypeId;
 use std::ffi::CString;
 
 /// Status codes, ordered by severity.
@@ -35,9 +36,14 @@ impl Status {
 pub const INSTANCE_MAGIC: u64 = 0x4144_4353_464d_4932; // "ADCSFMI2"
 const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 
-/// Byte format of a serialised FMU state: magic, format version, then postcard.
-const STATE_MAGIC: &[u8; 8] = b"ADCSST\x00\x01";
-pub const STATE_FORMAT_VERSION: u16 = 1;
+/// Byte format of a serialised FMU state: magic (8 bytes), format version (u16 LE), CRC-32 of
+/// the payload (u32 LE), then the payload (postcard). Version 2 added the checksum: a state
+/// whose bytes were altered (a flipped bit, a rewritten state field, bytes appended) is refused
+/// instead of restored.
+pub const STATE_MAGIC: &[u8; 8] = b"ADCSST\x00\x01";
+pub const STATE_FORMAT_VERSION: u16 = 2;
+/// Bytes before the payload: magic, version, checksum.
+pub const STATE_HEADER_LEN: usize = 14;
 
 /// A snapshot as kept by `fmi2GetFMUstate` and written by `fmi2SerializeFMUstate`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -54,9 +60,12 @@ pub struct Snapshot {
 
 impl Snapshot {
     pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
-        let mut out = STATE_MAGIC.to_vec();
+        let payload = postcard::to_stdvec(self).map_err(|e| format!("cannot serialise the FMU state: {e}"))?;
+        let mut out = Vec::with_capacity(STATE_HEADER_LEN + payload.len());
+        out.extend_from_slice(STATE_MAGIC);
         out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
-        out.extend(postcard::to_stdvec(self).map_err(|e| format!("cannot serialise the FMU state: {e}"))?);
+        out.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
+        out.extend(payload);
         Ok(out)
     }
 
@@ -73,7 +82,23 @@ impl Snapshot {
                 "serialised FMU state has format version {version}, this FMU reads version {STATE_FORMAT_VERSION}"
             ));
         }
-        postcard::from_bytes(&bytes[10..]).map_err(|e| format!("serialised FMU state is corrupt: {e}"))
+        if bytes.len() < STATE_HEADER_LEN {
+            return Err(format!(
+                "serialised FMU state is corrupt: {} bytes, shorter than its {STATE_HEADER_LEN}-byte header",
+                bytes.len()
+            ));
+        }
+        let stored = u32::from_le_bytes([bytes[10], bytes[11], bytes[12], bytes[13]]);
+        let payload = &bytes[STATE_HEADER_LEN..];
+        let computed = crc32fast::hash(payload);
+        if stored != computed {
+            return Err(format!(
+                "serialised FMU state is corrupt: the CRC-32 of its {} payload bytes is {computed:08x}, the header says \
+                 {stored:08x} (bytes altered, truncated or appended)",
+                payload.len()
+            ));
+        }
+        postcard::from_bytes(payload).map_err(|e| format!("serialised FMU state is corrupt: {e}"))
     }
 }
 
@@ -110,9 +135,14 @@ impl Access {
     }
 }
 
+/// `repr(C)`: `magic` and `unit` are at the same offsets in every unit's instance, so that a
+/// pointer to an instance of another unit of this exporter (same magic) is told apart too.
+#[repr(C)]
 pub struct Instance<M: Model> {
     /// First field, checked before every use of the pointer.
     pub magic: u64,
+    /// The unit's model type, checked with `magic` (`Instance::is_of_this_unit`).
+    pub unit: TypeId,
     pub name: String,
     c_name: CString,
     logger: sys::fmi2CallbackLogger,
@@ -153,6 +183,7 @@ impl<M: Model> Instance<M> {
         let c_name = CString::new(ctx.instance_name.replace('\0', "?")).unwrap_or_default();
         let mut inst = Instance {
             magic: INSTANCE_MAGIC,
+            unit: TypeId::of::<M>(),
             name: ctx.instance_name.clone(),
             c_name,
             logger,
@@ -180,6 +211,12 @@ impl<M: Model> Instance<M> {
         for (k, (name, _)) in LOG_CATEGORIES.iter().enumerate() {
             self.log_enabled[k] = on || name.starts_with("logStatus");
         }
+    }
+
+    /// A live instance of this very unit: `magic` set and `unit` this unit's model type. A
+    /// freed instance, another unit's instance of this exporter or foreign memory fails.
+    pub fn is_of_this_unit(&self) -> bool {
+        self.magic == INSTANCE_MAGIC && self.unit == TypeId::of::<M>()
     }
 
     pub fn mark_freed(&mut self) {

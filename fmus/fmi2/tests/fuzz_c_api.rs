@@ -19,8 +19,8 @@
 //! Random calls alone would leave an instance in the error state after a few calls, so about
 //! half of the calls are `Op::Legal`: a call that is legal and sensible in the instance's state
 //! at that moment (instantiate, set up, initialise, step, set inputs, get, save and restore
-//! states, also restore a serialised state whose state field was rewritten, reset after an
-//! error, free after a fatal one). A case is up to ADCS_FUZZ_MAX_OPS calls on two instances.
+//! states, also offer a serialised state whose state field was rewritten (refused: its CRC-32 no
+//! longer matches), reset after an error, free after a fatal one). A case is up to ADCS_FUZZ_MAX_OPS calls on two instances.
 //!
 //! Every answer is checked against a small model of the FMI 2.0 Co-Simulation state machine:
 //! only the status codes 0..=4; an illegal call answers fmi2Error (fmi2Fatal once fatal) and
@@ -72,9 +72,12 @@ const LOG_CATEGORIES: [&str; 5] = ["logEvents", "logStatusWarning", "logStatusEr
 /// Parameters that set how much work one step does (samples, internal steps): tiny values are
 /// only drawn in extreme mode.
 const WORK_PARAMETERS: [&str; 3] = ["mag_period", "st_period", "h_max_internal"];
-/// Serialised state: "ADCSST\0\x01", format version (u16 LE), then postcard of the snapshot,
-/// whose first fields are the GUID (varint length + bytes) and the state (varint variant).
+/// Serialised state: "ADCSST\0\x01", format version 2 (u16 LE), the CRC-32 of the payload (u32
+/// LE), then the payload, postcard of the snapshot, whose first fields are the GUID (varint
+/// length + bytes) and the state (varint variant). Any altered byte must be refused.
 const STATE_MAGIC: &[u8; 8] = b"ADCSST\x00\x01";
+const STATE_VERSION: u16 = 2;
+const STATE_HEADER_LEN: usize = 14;
 
 // ------------------------------------------------------------------------------------------
 // The libraries
@@ -117,9 +120,9 @@ struct UnitLib {
 
 impl UnitLib {
     fn state_pos(&self) -> usize {
-        // header (10) + varint of the GUID length (1 byte below 128) + the GUID
+        // header (14) + varint of the GUID length (1 byte below 128) + the GUID
         assert!(self.guid.len() < 128);
-        10 + 1 + self.guid.len()
+        STATE_HEADER_LEN + 1 + self.guid.len()
     }
     fn of_type(&self, ty: VT) -> Vec<&Var> {
         self.vars.iter().filter(|v| v.ty == ty).collect()
@@ -1482,8 +1485,18 @@ impl Harness {
                 let st = unsafe { api.fmi2SerializeFMUstate(p.c, ptr, bp, data.len()) };
                 if self.post(&p, &format!("fmi2SerializeFMUstate({h:?}, {buf:?} of {} bytes)", data.len()), st, set(&[if ok { OK } else { ERROR }]))? {
                     let sp = u.state_pos();
-                    if data.len() <= sp || &data[..8] != STATE_MAGIC || data[10] as usize != u.guid.len() || &data[11..sp] != u.guid.as_bytes() {
+                    if data.len() <= sp
+                        || &data[..8] != STATE_MAGIC
+                        || data[8..10] != STATE_VERSION.to_le_bytes()
+                        || data[STATE_HEADER_LEN] as usize != u.guid.len()
+                        || &data[STATE_HEADER_LEN + 1..sp] != u.guid.as_bytes()
+                    {
                         return self.fail(format!("serialised state does not start with the magic, version and GUID: {:?}", &data[..data.len().min(64)]));
+                    }
+                    // an importer keeps the `size` bytes the FMU reported, not its whole buffer
+                    data.truncate(n);
+                    if data[10..14] != crc32fast::hash(&data[STATE_HEADER_LEN..]).to_le_bytes() {
+                        return self.fail("serialised state's CRC-32 is not that of its payload".into());
                     }
                     if S::from_code(data[sp]) != Some(snap.unwrap().state) {
                         return self.fail(format!("serialised state byte {} is not the state {:?}", data[sp], snap.unwrap().state));
@@ -1503,7 +1516,12 @@ impl Harness {
                             let mut snap = Some(*snap);
                             match m {
                                 Mutation::None => {}
-                                Mutation::Append(extra) => d.extend_from_slice(extra),
+                                Mutation::Append(extra) => {
+                                    d.extend_from_slice(extra);
+                                    if !extra.is_empty() {
+                                        snap = None; // the checksum covers every byte after the header
+                                    }
+                                }
                                 Mutation::Truncate(k) => {
                                     d.truncate(k.index(d.len()));
                                     snap = None;
@@ -1511,11 +1529,15 @@ impl Harness {
                                 Mutation::Flip(k, x) => {
                                     let pos = k.index(sp + 1);
                                     d[pos] ^= x;
-                                    snap = if pos == sp { S::from_code(d[pos]).map(|s| Snap { state: s, ..snap.unwrap() }) } else { None };
+                                    if *x != 0 {
+                                        snap = None; // header, checksum, GUID or state altered
+                                    }
                                 }
                                 Mutation::SetState(v) => {
+                                    if d[sp] != *v {
+                                        snap = None; // a rewritten state fails the checksum
+                                    }
                                     d[sp] = *v;
-                                    snap = S::from_code(*v).map(|s| Snap { state: s, ..snap.unwrap() });
                                 }
                             }
                             (Some(d), snap)
@@ -1523,8 +1545,10 @@ impl Harness {
                     },
                     BytesSel::Random(b) => (Some(b.clone()), None),
                     BytesSel::WithHeader(b) => {
+                        // a valid header and checksum over random bytes: the payload must still be refused
                         let mut d = STATE_MAGIC.to_vec();
-                        d.extend_from_slice(&1u16.to_le_bytes());
+                        d.extend_from_slice(&STATE_VERSION.to_le_bytes());
+                        d.extend_from_slice(&crc32fast::hash(b).to_le_bytes());
                         d.extend_from_slice(b);
                         (Some(d), None)
                     }
