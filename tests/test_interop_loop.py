@@ -24,6 +24,7 @@ What is expected, and why:
 
 import os
 import subprocess
+import sys
 import time
 
 import numpy as np
@@ -109,6 +110,27 @@ def test_libcosim_runs_the_default_ssd_unchanged(runs):
     assert all(np.all(np.isfinite(v)) for v in rec.values())
     np.testing.assert_array_equal(vec_series(rec, "plant.omega_BN_B")[0], [0.08, 0.08, 0.08])
     assert set(np.unique(rec["gnc.mode"])) <= {1.0, 2.0}
+
+
+def test_libcosim_takes_the_step_size_from_the_ssd():
+    """The SSD's DefaultExperiment carries libcosim's annotation osp:FixedStepAlgorithm
+    baseStepSize="0.1", so from_ssp_file(ssd) with no step size builds the execution (without it
+    libcosim 0.11.2 crashed with a segmentation fault, tests/INTEROP.md): in a child process, so
+    that a crash fails this test only: one step takes it to t = 0.1 s, and it runs on to 1 s."""
+    code = f"""
+import sys
+sys.path.insert(0, {str(ROOT / "tests")!r})
+from interop_helpers import _cosim
+Execution = _cosim()[0]
+ex = Execution.from_ssp_file({str(SSD)!r})
+assert ex.step(1), "step failed"
+first = ex.status().current_time
+assert ex.simulate_until(1_000_000_000), "simulate_until failed"
+print(first, ex.status().current_time)
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, (p.returncode, p.stderr[-2000:])
+    assert p.stdout.split() == ["100000000", "1000000000"], p.stdout
 
 
 def test_the_ssd_parameter_bindings_reach_the_units(tmp_path):
