@@ -103,6 +103,44 @@ fn variable_of(sv: &fmi_schema::fmi2::ScalarVariable) -> Variable {
     Variable { name: sv.name.clone(), vr: sv.value_reference, ty, causality: sv.causality.clone(), variability, start }
 }
 
+/// Standard FMI 2.0 content that `fmi-schema` 0.8 refuses as an unknown field and that this
+/// master does not use: (element, attribute or child element). Third-party FMUs have them
+/// (Model Exchange's `canHandleMultipleSetPerTimeInstant`, tool annotations on a variable).
+const NOT_MODELLED: [(&str, &str); 2] =
+    [("ScalarVariable", "canHandleMultipleSetPerTimeInstant"), ("ScalarVariable", "Annotations")];
+
+/// `xml` with every item of [`NOT_MODELLED`] cut out (by the byte ranges roxmltree reports), so
+/// that `fmi-schema` reads the rest; an XML syntax error is left for `fmi-schema` to report.
+fn without_not_modelled(xml: &str) -> String {
+    let Ok(doc) = roxmltree::Document::parse(xml) else {
+        return xml.to_string();
+    };
+    let mut cuts: Vec<std::ops::Range<usize>> = Vec::new();
+    for node in doc.descendants().filter(|n| n.is_element()) {
+        let name = node.tag_name().name();
+        for (element, field) in NOT_MODELLED {
+            if name != element {
+                continue;
+            }
+            cuts.extend(node.attributes().filter(|a| a.name() == field).map(|a| a.range()));
+            cuts.extend(node.children().filter(|c| c.is_element() && c.tag_name().name() == field).map(|c| c.range()));
+        }
+    }
+    cuts.sort_by_key(|r| std::cmp::Reverse(r.start));
+    let mut out = xml.to_string();
+    for r in cuts {
+        out.replace_range(r, "");
+    }
+    out
+}
+
+/// Reads a model description with the `fmi-schema` types, ignoring the standard content they
+/// do not model ([`NOT_MODELLED`]); anything else they refuse is an error naming it.
+pub fn parse_model_description(xml: &str) -> Result<Fmi2ModelDescription, String> {
+    fmi_schema::deserialize(&without_not_modelled(xml))
+        .map_err(|e| format!("modelDescription.xml is not a valid FMI 2.0 model description: {e}"))
+}
+
 impl Fmu {
     /// Unpacks and checks an FMU (no code of it runs).
     pub fn open(path: &Path) -> Result<Arc<Fmu>, FmuError> {
@@ -121,8 +159,7 @@ impl Fmu {
         let md_path = dir.path().join("modelDescription.xml");
         let xml = std::fs::read_to_string(&md_path)
             .map_err(|_| err("not an FMU: no modelDescription.xml at the root of the archive".into()))?;
-        let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml)
-            .map_err(|e| err(format!("modelDescription.xml is not a valid FMI 2.0 model description: {e}")))?;
+        let md = parse_model_description(&xml).map_err(err)?;
         if md.fmi_version != "2.0" {
             return Err(err(format!("fmiVersion = {:?}; this master imports FMI 2.0 (\"2.0\")", md.fmi_version)));
         }
@@ -502,5 +539,57 @@ impl Drop for Instance {
             // SAFETY: the component was returned by fmi2Instantiate and is freed once.
             unsafe { self.lib.fmi2FreeInstance(self.component) };
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{x}" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="m" canHandleVariableCommunicationStepSize="true"/>
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="0" causality="output" variability="continuous" ATTR>
+      <Real/>
+      CHILD
+    </ScalarVariable>
+    <ScalarVariable name="k" valueReference="1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.5"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="1"/></Outputs></ModelStructure>
+</fmiModelDescription>"#;
+
+    fn md(attr: &str, child: &str) -> String {
+        MD.replace("ATTR", attr).replace("CHILD", child)
+    }
+
+    /// Truth: FMI 2.0 §2.2.7 — ScalarVariable may carry `canHandleMultipleSetPerTimeInstant`
+    /// and an `Annotations` child (tool-specific XML). Model descriptions with them (as
+    /// Reference-FMUs and other exporters write) are read, with the same variables as without;
+    /// fmi-schema alone refuses both (checked here, so that the workaround goes when it does).
+    #[test]
+    fn standard_content_fmi_schema_does_not_model_is_ignored() {
+        let attr = r#"canHandleMultipleSetPerTimeInstant="true""#;
+        let child = r#"<Annotations><Tool name="t"><any x="1"><deeper/></any></Tool></Annotations>"#;
+        let plain = parse_model_description(&md("", "")).unwrap();
+        for xml in [md(attr, ""), md("", child), md(attr, child)] {
+            assert!(fmi_schema::deserialize::<Fmi2ModelDescription>(&xml).is_err());
+            let got = parse_model_description(&xml).unwrap_or_else(|e| panic!("{e}\n{xml}"));
+            let names = |m: &Fmi2ModelDescription| {
+                m.model_variables.variables.iter().map(|v| (v.name.clone(), v.value_reference)).collect::<Vec<_>>()
+            };
+            assert_eq!(names(&got), names(&plain));
+        }
+    }
+
+    /// Truth: anything else fmi-schema refuses still fails, and the message names it.
+    #[test]
+    fn unknown_content_is_still_refused_by_name() {
+        let e = parse_model_description(&md(r#"notAnFmiAttribute="1""#, "")).unwrap_err();
+        assert!(e.contains("notAnFmiAttribute"), "{e}");
+        let e = parse_model_description("<fmiModelDescription").unwrap_err();
+        assert!(e.contains("not a valid FMI 2.0 model description"), "{e}");
     }
 }
