@@ -443,7 +443,7 @@
       <Real start="0.5" unit="s" min="0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="bdot_rate_estimate" valueReference="94" description="Once the MEKF rate has converged the B-dot takes d(b/|b|)/dt = (b/|b|) x omega_est, not the filtered derivative (which also holds the field&apos;s own turn along the orbit); false = the filtered derivative throughout" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="bdot_rate_estimate" valueReference="94" description="Once the MEKF rate has converged the B-dot takes d(b/|b|)/dt = (b/|b|) x (J omega_est)/J_min, not the filtered derivative (which also holds the field&apos;s own turn along the orbit); false = the filtered derivative throughout" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 96 -->

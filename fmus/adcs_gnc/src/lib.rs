@@ -133,6 +133,8 @@ pub struct Gnc {
     inertia_inv: Matrix3<f64>,
     field: DipoleField,
     bdot_gain_nms: f64,
+    /// J_min, the smallest principal moment of the known inertia [kg m²].
+    j_min_kg_m2: f64,
     t_s: f64,
     mekf: Mekf,
     deriv: DerivativeFilter,
@@ -209,6 +211,7 @@ impl Gnc {
             inertia_inv,
             field,
             bdot_gain_nms,
+            j_min_kg_m2: j_min,
             t_s: 0.0,
             mekf: Mekf::default(),
             deriv: DerivativeFilter::default(),
@@ -570,7 +573,10 @@ impl Gnc {
                 let m = match field {
                     Some(b) => {
                         let bhat_dot = if converged && self.params.bdot_rate_estimate {
-                            bdot::bhat_rate_from_omega(&b, &(self.params.inertia_b_kg_m2 * self.mekf.omega_bn_b / 62.45))
+                            // the rate weighted by the inertia, Jω/J_min: the torque then opposes
+                            // the body's momentum ⟂ b (cross-product law), with the same gain
+                            let w_h = self.params.inertia_b_kg_m2 * self.mekf.omega_bn_b / self.j_min_kg_m2;
+                            bdot::bhat_rate_from_omega(&b, &w_h)
                         } else {
                             self.deriv.y
                         };

@@ -24,10 +24,11 @@ pub struct GncParams {
     /// `bdot_tau` — time constant τ of the filtered derivative s/(τs + 1) [s].
     pub bdot_tau_s: f64,
     /// `bdot_rate_estimate` — once the MEKF's rate estimate has converged, the B-dot takes
-    /// d(b̂)/dt = b̂ × ω_est, the part of the change of b̂ that the body's rate makes, instead
-    /// of the filtered derivative of the measured b̂ (which also holds the field's own turn
-    /// along the orbit, ≈ 2n, as much as the rate left at the handover); false = the filtered
-    /// derivative throughout (the plain M&C B-dot).
+    /// d(b̂)/dt = b̂ × (J ω_est)/J_min, the change of b̂ the body's rate makes with the rate
+    /// weighted by the inertia (so the torque opposes the body's momentum ⟂ b), instead of the
+    /// filtered derivative of the measured b̂ (which also holds the field's own turn along the
+    /// orbit, ≈ 2n, as much as the rate left at the handover); false = the filtered derivative
+    /// throughout (the plain M&C B-dot).
     pub bdot_rate_estimate: bool,
     /// `detumble_wheel_gain` — k_w of the wheel-assisted detumbling in DETUMBLE: the wheel
     /// damps the estimated body rate about +Z_B, ḣ = k_w ω_z,est (the body feels −k_w ω_z)

@@ -277,7 +277,7 @@ impl Model for GncFmu {
             bdot_tau: d.real("bdot_tau", Parameter, p.bdot_tau_s, Attr::unit("s").min(0.0),
                 "Time constant of the filtered derivative s/(tau s + 1)"),
             bdot_rate_estimate: d.boolean("bdot_rate_estimate", Parameter, p.bdot_rate_estimate,
-                "Once the MEKF rate has converged the B-dot takes d(b/|b|)/dt = (b/|b|) x omega_est, not the filtered derivative \
+                "Once the MEKF rate has converged the B-dot takes d(b/|b|)/dt = (b/|b|) x (J omega_est)/J_min, not the filtered derivative \
                  (which also holds the field's own turn along the orbit); false = the filtered derivative throughout"),
             detumble_wheel_gain: d.real("detumble_wheel_gain", Parameter, p.detumble_wheel_gain_nms,
                 Attr::unit("N.m.s/rad").min(0.0),
