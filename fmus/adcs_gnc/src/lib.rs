@@ -824,6 +824,33 @@ mod tests {
         assert!(g.momentum_to_dump().0.norm() < 1e-12);
     }
 
+    /// Truth: the rate form of the B-dot by hand — with a converged MEKF (P = 0 here) the dipole
+    /// is `bdot_dipole(k, b, b̂ × Jω/J_min)` exactly, its torque opposes the body's momentum
+    /// ((m × b)·Jω < 0), and with `bdot_rate_estimate` = false it is the filtered derivative's
+    /// (zero after a reset on a still field).
+    #[test]
+    fn rate_form_bdot_opposes_the_body_momentum() {
+        let b = Vector3::new(2e-5, -1.5e-5, 3e-5);
+        for rate_form in [true, false] {
+            let mut g = gnc_at(Quat::identity(), 0.0);
+            g.params.bdot_rate_estimate = rate_form;
+            g.params.detumble_wheel_gain_nms = 0.0;
+            g.mekf.omega_bn_b = Vector3::new(0.004, -0.003, 0.002);
+            g.mekf.p = nalgebra::Matrix6::zeros(); // converged
+            (g.mag_ok, g.mag_b_last_t, g.mag_t_last_s) = (true, b, 100.0);
+            g.deriv.reset(&b.normalize());
+            g.command(100.0);
+            let jw = g.params.inertia_b_kg_m2 * g.mekf.omega_bn_b;
+            if rate_form {
+                let want = bdot::bdot_dipole(g.bdot_gain_nms, &b, &b.normalize().cross(&(jw / 62.45)), 30.0);
+                assert_eq!(g.m_cmd_b_am2, want);
+                assert!(g.m_cmd_b_am2.cross(&b).dot(&jw) < 0.0);
+            } else {
+                assert_eq!(g.m_cmd_b_am2, Vector3::zeros());
+            }
+        }
+    }
+
     /// Truth: the slew's hysteresis [slew_angle/2, slew_angle] = [5°, 10°] by hand, and what the
     /// wheel keeps re-decided when the slew ends: 6° about X (above 5°) stays in the slew with
     /// the handover's k = 0; 4° leaves it and keeps the wheel's 1 N m s, which lies along ẑ_T
