@@ -48,8 +48,6 @@ pub const MAX_SUBSTEP_S: f64 = 0.1;
 /// Relative slack in ⌈h / MAX_SUBSTEP_S⌉, so that a step a rounding above 0.1 s is one sub-step.
 const SUBSTEP_SLACK: f64 = 1e-9;
 
-/// ⌈h / MAX_SUBSTEP_S⌉ (at least 1, with `SUBSTEP_SLACK`): the number of equal propagation
-/// sub-steps over `h` seconds.
 /// Correlation time given to the angular-acceleration error of an inaccurate inertia: the
 /// star tracker's update interval (5 Hz) [s].
 pub const INERTIA_NOISE_TIME_S: f64 = 0.2;
@@ -65,6 +63,8 @@ fn inertia_rate_noise(sigma: f64, w: &Vector3<f64>) -> f64 {
     a * a * INERTIA_NOISE_TIME_S
 }
 
+/// ⌈h / MAX_SUBSTEP_S⌉ (at least 1, with `SUBSTEP_SLACK`): the number of equal propagation
+/// sub-steps over `h` seconds.
 fn substep_count(h: f64) -> usize {
     (h / MAX_SUBSTEP_S * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as usize
 }
