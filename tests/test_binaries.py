@@ -8,8 +8,9 @@ need from the system and what they offer, read from their ELF tables with pyelft
   function, and nothing else is exported but the packager's adcs_fmi2_model_description and
   fmi-sys' callback_log (see below);
 - no mutable global data but what Rust's standard library keeps (panic count, thread ids,
-  stderr lock, ...) and the unwinder (LLVM libunwind's FDE cache, linked in by Zig): the export
-  layer promises that every instance owns what it uses.
+  stderr lock, ...), CPU feature caches (std_detect, memchr, crc32fast) and the unwinder (LLVM
+  libunwind's FDE cache, linked in by Zig): the export layer promises that every instance owns
+  what it uses.
 
 Run `pytest -s tests/test_binaries.py` to see the figures (versions, data per crate)."""
 
@@ -51,9 +52,10 @@ GLIBC_LIBRARIES = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "l
                    "ld-linux-x86-64.so.2", "libgcc_s.so.1"}
 
 # Mutable statics that may be there: Rust's runtime and what it pulls in (std_detect's CPU
-# feature cache, memchr's function-pointer cache), and the `log` crate that fmi-sys' logger shim
-# links (its global logger, never set by our units).
-ALLOWED_CRATES = {"std", "core", "alloc", "std_detect", "memchr", "log", "compiler_builtins",
+# feature cache, memchr's function-pointer cache), crc32fast's CPU feature cache (1 byte, which
+# SIMD kind the FMU-state checksum uses: the same value whoever writes it, no instance data), and
+# the `log` crate that fmi-sys' logger shim links (its global logger, never set by our units).
+ALLOWED_CRATES = {"std", "core", "alloc", "std_detect", "memchr", "crc32fast", "log", "compiler_builtins",
                   "panic_unwind", "unwind",
                   # LLVM's libunwind (C++), which Zig links statically in place of libgcc_s: its
                   # FDE cache and lock, shared by every panic in the library.
