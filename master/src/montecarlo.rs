@@ -1127,6 +1127,53 @@ fn check_row(c: Option<&CampaignCheck>, n: u64) -> (String, String, String) {
     }
 }
 
+/// One row of the report's settling-time table: what a settling time S would give, from each
+/// run's handover, APE-settled and end times alone (no re-run).
+#[derive(Clone, Debug, PartialEq)]
+struct SettlingRow {
+    settling_s: f64,
+    /// Runs without a window sample: failed or incomplete, no handover, or handover + S at or
+    /// after the run's end.
+    runs_without_window: u64,
+    /// Runs with a window whose APE is not yet below 5° for good at its start.
+    runs_still_acquiring: u64,
+    /// Share of the pooled window time before each run's APE stays below 5° (an upper bound on
+    /// the share of APE samples above 5°).
+    unsettled_share: f64,
+}
+
+/// The table for the settling times `ss` [s]. A run's APE is below 5° for good from its
+/// `ape_settled_time_s` (never, when absent), so a share ≤ 0.27 % bounds the pooled APE
+/// 99.73th percentile below 5° by construction.
+fn settling_rows(records: &[RunRecord], ss: &[f64]) -> Vec<SettlingRow> {
+    ss.iter()
+        .map(|&settling_s| {
+            let (mut without, mut acquiring, mut bad, mut total) = (0u64, 0u64, 0.0f64, 0.0f64);
+            for r in records {
+                let f = &r.figures;
+                let start = f.handover_time_s.map(|h| h + settling_s);
+                match start {
+                    Some(t0) if r.ok() && r.completed && t0 < r.sim_time_s => {
+                        let settled = f.ape_settled_time_s.unwrap_or(f64::INFINITY);
+                        if settled > t0 {
+                            acquiring += 1;
+                        }
+                        total += r.sim_time_s - t0;
+                        bad += (settled.min(r.sim_time_s) - t0).max(0.0);
+                    }
+                    _ => without += 1,
+                }
+            }
+            SettlingRow {
+                settling_s,
+                runs_without_window: without,
+                runs_still_acquiring: acquiring,
+                unsettled_share: if total > 0.0 { bad / total } else { f64::NAN },
+            }
+        })
+        .collect()
+}
+
 fn report_md(s: &Summary, l: &Loaded, dirs: &[PathBuf], plots: &[PathBuf]) -> String {
     let mut o = String::new();
     let c = &s.campaign;
@@ -1196,6 +1243,35 @@ fn report_md(s: &Summary, l: &Loaded, dirs: &[PathBuf], plots: &[PathBuf]) -> St
             f.runs_without_value,
             f.worst_run.map_or("—".into(), |i| i.to_string()),
             f.note.as_deref().unwrap_or("")
+        );
+    }
+
+    let _ = writeln!(o, "\n## Other settling times (for whoever owns the requirement, not a choice)\n");
+    let _ = writeln!(
+        o,
+        "The figures above use the scenario's settling time, {} s after the handover. What other values would \
+         give, from each run's handover, `ape_settled_time_s` (the APE below 5° for good from then) and end alone: \
+         the runs without a window sample (at most {} may lack a value), the runs still acquiring at the window's \
+         start, and the share of the pooled window time before the APE has settled, which bounds the share of APE \
+         samples above 5° (≤ 0.27 % guarantees a pooled APE 3σ below 5°; RPE and the estimation errors are not \
+         bounded by it).\n",
+        num(c.settling_time_s),
+        allowed_missing(n)
+    );
+    let mut ss: Vec<f64> = [3000.0, 4000.0, 5000.0, 5500.0, 6000.0, 6500.0, 7000.0, c.settling_time_s].to_vec();
+    ss.sort_by(f64::total_cmp);
+    ss.dedup();
+    let _ = writeln!(o, "| settling time | runs without window | runs still acquiring | window time before the APE settles |");
+    let _ = writeln!(o, "| --- | --- | --- | --- |");
+    for row in settling_rows(&l.records, &ss) {
+        let mark = if row.settling_s == c.settling_time_s { " (this campaign)" } else { "" };
+        let _ = writeln!(
+            o,
+            "| {} s{mark} | {} | {} | {} |",
+            num(row.settling_s),
+            row.runs_without_window,
+            row.runs_still_acquiring,
+            if row.unsettled_share.is_finite() { format!("{:.3} %", 100.0 * row.unsettled_share) } else { "—".into() }
         );
     }
 
@@ -1313,6 +1389,32 @@ pub fn parse_shard(s: &str) -> Result<(u64, u64), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Truth: the settling-time table by hand on three runs ending at 10 000 s — A hands over at
+    /// 1000 s and settles at 4000 s, B hands over at 5000 s and never settles, C failed. S = 2000:
+    /// windows A [3000, 10000] (1000 s unsettled), B [7000, 10000] (all 3000 s) → 1 without
+    /// (C), 2 acquiring, share 4000/10000; S = 5000: A [6000, 10000] settled, B none → 2 without,
+    /// 0 acquiring, share 0.
+    #[test]
+    fn settling_rows_by_hand() {
+        let run = |index, status: &str, handover: Option<f64>, settled: Option<f64>| RunRecord {
+            index,
+            status: status.into(),
+            reason: None,
+            completed: status == "ok",
+            sim_time_s: 10_000.0,
+            inputs: None,
+            figures: RunFigures { handover_time_s: handover, ape_settled_time_s: settled, ..Default::default() },
+            requirements: vec![],
+            goals: vec![],
+        };
+        let recs = [run(0, "ok", Some(1000.0), Some(4000.0)), run(1, "ok", Some(5000.0), None), run(2, "failed", None, None)];
+        let rows = settling_rows(&recs, &[2000.0, 5000.0]);
+        assert_eq!((rows[0].runs_without_window, rows[0].runs_still_acquiring), (1, 2));
+        assert!((rows[0].unsettled_share - 0.4).abs() < 1e-15);
+        assert_eq!((rows[1].runs_without_window, rows[1].runs_still_acquiring), (2, 0));
+        assert_eq!(rows[1].unsettled_share, 0.0);
+    }
 
     /// Truth: the encoding is lossless for any f64, including signs, zeros, subnormals,
     /// infinities and NaN, and sorts by the total order.
