@@ -136,7 +136,7 @@ fn without_not_modelled(xml: &str) -> String {
 
 /// Reads a model description with the `fmi-schema` types, ignoring the standard content they
 /// do not model ([`NOT_MODELLED`]); anything else they refuse is an error naming it.
-pub fn parse_model_description(xml: &str) -> Result<Fmi2ModelDescription, String> {
+fn parse_model_description(xml: &str) -> Result<Fmi2ModelDescription, String> {
     fmi_schema::deserialize(&without_not_modelled(xml))
         .map_err(|e| format!("modelDescription.xml is not a valid FMI 2.0 model description: {e}"))
 }

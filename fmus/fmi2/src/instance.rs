@@ -40,10 +40,10 @@ const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 /// the payload (u32 LE), then the payload (postcard). Version 2 added the checksum: a state
 /// whose bytes were altered (a flipped bit, a rewritten state field, bytes appended) is refused
 /// instead of restored.
-pub const STATE_MAGIC: &[u8; 8] = b"ADCSST\x00\x01";
+const STATE_MAGIC: &[u8; 8] = b"ADCSST\x00\x01";
 pub const STATE_FORMAT_VERSION: u16 = 2;
 /// Bytes before the payload: magic, version, checksum.
-pub const STATE_HEADER_LEN: usize = 14;
+const STATE_HEADER_LEN: usize = 14;
 
 /// A snapshot as kept by `fmi2GetFMUstate` and written by `fmi2SerializeFMUstate`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
