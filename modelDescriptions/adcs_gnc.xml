@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{6c4ed04e-bb70-5316-aadb-50ed10680d4a}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{5914ccad-e5b0-54ea-bc55-484bd22d7128}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_gnc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -463,183 +463,191 @@
       <Real start="12" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="kp[1]" valueReference="99" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.04" unit="N.m/rad"/>
+    <ScalarVariable name="detumble_assist_t[1]" valueReference="99" description="(t0, t1): a detumbling still going on after t0 gets at least detumble_wheel_h_max * clamp((tau - t0)/(t1 - t0), 0, 1) of its duration tau (the momentum left is parked in the wheel so that POINTING starts)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="9000" unit="s" min="0"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="kp[2]" valueReference="100" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.04" unit="N.m/rad"/>
+    <ScalarVariable name="detumble_assist_t[2]" valueReference="100" description="(t0, t1): a detumbling still going on after t0 gets at least detumble_wheel_h_max * clamp((tau - t0)/(t1 - t0), 0, 1) of its duration tau (the momentum left is parked in the wheel so that POINTING starts)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10000" unit="s" min="0"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="kp[3]" valueReference="101" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.16" unit="N.m/rad"/>
+    <ScalarVariable name="kp[1]" valueReference="101" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.04" unit="N.m/rad"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="kd[1]" valueReference="102" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3.3" unit="N.m.s/rad"/>
+    <ScalarVariable name="kp[2]" valueReference="102" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.04" unit="N.m/rad"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="kd[2]" valueReference="103" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3.3" unit="N.m.s/rad"/>
+    <ScalarVariable name="kp[3]" valueReference="103" description="PD proportional gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.16" unit="N.m/rad"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="kd[3]" valueReference="104" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6" unit="N.m.s/rad"/>
+    <ScalarVariable name="kd[1]" valueReference="104" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3.3" unit="N.m.s/rad"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="pointing_rate_limit[1]" valueReference="105" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="kd[2]" valueReference="105" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3.3" unit="N.m.s/rad"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="pointing_rate_limit[2]" valueReference="106" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="kd[3]" valueReference="106" description="PD derivative gains" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6" unit="N.m.s/rad"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="pointing_rate_limit[3]" valueReference="107" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.005" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="pointing_rate_limit[1]" valueReference="107" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="slew_accel[1]" valueReference="108" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3e-6" unit="rad/s2"/>
+    <ScalarVariable name="pointing_rate_limit[2]" valueReference="108" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.002" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="slew_accel[2]" valueReference="109" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3e-6" unit="rad/s2"/>
+    <ScalarVariable name="pointing_rate_limit[3]" valueReference="109" description="Slew-rate limit of the PD for large errors" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.005" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <!-- index 111 -->
-    <ScalarVariable name="slew_accel[3]" valueReference="110" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="rad/s2"/>
+    <ScalarVariable name="slew_accel[1]" valueReference="110" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3e-6" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="ff_gravity_gradient" valueReference="111" description="Feed forward the modelled gravity-gradient torque in POINTING" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="slew_accel[2]" valueReference="111" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3e-6" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="ff_gyroscopic" valueReference="112" description="Feed forward the gyroscopic torque w x (J w + h z) in POINTING" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="slew_accel[3]" valueReference="112" description="Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="handover_rate" valueReference="113" description="DETUMBLE -&gt; POINTING threshold on the estimated rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.005" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="ff_gravity_gradient" valueReference="113" description="Feed forward the modelled gravity-gradient torque in POINTING" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="handover_dwell" valueReference="114" description="Time the estimated rate must stay below handover_rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="30" unit="s" min="0"/>
+    <ScalarVariable name="ff_gyroscopic" valueReference="114" description="Feed forward the gyroscopic torque w x (J w + h z) in POINTING" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="pointing_exit_rate" valueReference="115" description="POINTING -&gt; DETUMBLE fallback when the estimated rate exceeds it" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.05" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="handover_rate" valueReference="115" description="DETUMBLE -&gt; POINTING threshold on the estimated rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.005" unit="rad/s" displayUnit="deg/s" min="0"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="mtq_max" valueReference="116" description="Magnetorquer limit known onboard, per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="30" unit="A.m2" min="0"/>
+    <ScalarVariable name="handover_dwell" valueReference="116" description="Time the estimated rate must stay below handover_rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="30" unit="s" min="0"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="rw_torque_max" valueReference="117" description="Wheel torque limit known onboard" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0265" unit="N.m" displayUnit="mN.m" min="0"/>
+    <ScalarVariable name="pointing_exit_rate" valueReference="117" description="POINTING -&gt; DETUMBLE fallback when the estimated rate exceeds it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.05" unit="rad/s" displayUnit="deg/s" min="0"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="rw_h_max" valueReference="118" description="Wheel momentum limit known onboard" causality="parameter" variability="fixed" initial="exact">
-      <Real start="18" unit="N.m.s" min="0"/>
+    <ScalarVariable name="mtq_max" valueReference="118" description="Magnetorquer limit known onboard, per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="30" unit="A.m2" min="0"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="unload_gain" valueReference="119" description="Magnetic unloading gain k_u of -k_u (h_rw - h_target)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="1/s" min="0"/>
+    <ScalarVariable name="rw_torque_max" valueReference="119" description="Wheel torque limit known onboard" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0265" unit="N.m" displayUnit="mN.m" min="0"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="unload_h_target" valueReference="120" description="Wheel momentum the unloading drives to" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="N.m.s"/>
+    <ScalarVariable name="rw_h_max" valueReference="120" description="Wheel momentum limit known onboard" causality="parameter" variability="fixed" initial="exact">
+      <Real start="18" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="alloc_wheel_weight" valueReference="121" description="Weight of the unloading wish against an exact body torque in the allocation" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="1" min="0"/>
+    <ScalarVariable name="unload_gain" valueReference="121" description="Magnetic unloading gain k_u of -k_u (h_rw - h_target)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.002" unit="1/s" min="0"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="slew_angle" valueReference="122" description="POINTING slews (allocation weight alloc_slew_weight) from an attitude error above this until it is below half of it" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.17453292519943295" unit="rad" displayUnit="deg" min="0"/>
+    <ScalarVariable name="unload_h_target" valueReference="122" description="Wheel momentum the unloading drives to" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="N.m.s"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="alloc_slew_weight" valueReference="123" description="Allocation weight of the unloading wish during the slew (above alloc_wheel_weight: the wheel gathers less momentum)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="1" min="0"/>
+    <ScalarVariable name="alloc_wheel_weight" valueReference="123" description="Weight of the unloading wish against an exact body torque in the allocation" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="slew_gyro_torque" valueReference="124" description="Gyroscopic torque |h_rw| w_xy the slew may ask of the magnetorquers: the X/Y rate command stays below this / |h_rw| (0: off)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0003" unit="N.m" min="0"/>
+    <ScalarVariable name="slew_angle" valueReference="124" description="POINTING slews (allocation weight alloc_slew_weight) from an attitude error above this until it is below half of it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.17453292519943295" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="pointing_unload_h" valueReference="125" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.3" unit="N.m.s" min="0"/>
+    <ScalarVariable name="alloc_slew_weight" valueReference="125" description="Allocation weight of the unloading wish during the slew (above alloc_wheel_weight: the wheel gathers less momentum)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="orbit_a" valueReference="126" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
+    <ScalarVariable name="slew_gyro_torque" valueReference="126" description="Gyroscopic torque |h_rw| w_xy the slew may ask of the magnetorquers: the X/Y rate command stays below this / |h_rw| (0: off)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0003" unit="N.m" min="0"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="orbit_i" valueReference="127" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="pointing_unload_h" valueReference="127" description="If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel (cross-product law, gain unload_gain) and slews once it is below this; &gt;= rw_h_max disables" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3" unit="N.m.s" min="0"/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="field_model" valueReference="128" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="0" max="1"/>
+    <ScalarVariable name="orbit_a" valueReference="128" description="Semi-major axis known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="field_g10" valueReference="129" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-29404.8" unit="nT"/>
+    <ScalarVariable name="orbit_i" valueReference="129" description="Inclination known onboard (B-dot sizing formula)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="field_g11" valueReference="130" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1450.9" unit="nT"/>
+    <ScalarVariable name="field_model" valueReference="130" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="field_h11" valueReference="131" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4652.5" unit="nT"/>
+    <ScalarVariable name="field_g10" valueReference="131" description="Onboard dipole coefficient g10" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-29404.8" unit="nT"/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="st_sigma" valueReference="132" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
+    <ScalarVariable name="field_g11" valueReference="132" description="Onboard dipole coefficient g11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1450.9" unit="nT"/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="mag_sigma" valueReference="133" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
+    <ScalarVariable name="field_h11" valueReference="133" description="Onboard dipole coefficient h11" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4652.5" unit="nT"/>
     </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="mekf_use_mag" valueReference="134" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="st_sigma" valueReference="134" description="Per-star 1 sigma noise assumed by the q-method and the MEKF" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4.84813681109536e-5" unit="rad" displayUnit="arcsec" min="0"/>
     </ScalarVariable>
     <!-- index 136 -->
-    <ScalarVariable name="mekf_q_att" valueReference="135" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-14" unit="1" min="0"/>
+    <ScalarVariable name="mag_sigma" valueReference="135" description="1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-6" unit="T" displayUnit="nT" min="0"/>
     </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="mekf_q_rate" valueReference="136" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-13" unit="1" min="0"/>
-    </ScalarVariable>
-    <!-- index 138 -->
-    <ScalarVariable name="mekf_p0_att" valueReference="137" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
-    </ScalarVariable>
-    <!-- index 139 -->
-    <ScalarVariable name="mekf_p0_rate" valueReference="138" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
-    </ScalarVariable>
-    <!-- index 140 -->
-    <ScalarVariable name="mekf_gravity_gradient" valueReference="139" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_use_mag" valueReference="136" description="The MEKF takes magnetometer updates" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="mekf_q_att" valueReference="137" description="MEKF attitude random-walk spectral density [rad^2/s]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-14" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="mekf_q_rate" valueReference="138" description="MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-13" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="mekf_p0_att" valueReference="139" description="MEKF initial 1 sigma attitude error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.01" unit="rad" displayUnit="deg" min="0"/>
+    </ScalarVariable>
     <!-- index 141 -->
-    <ScalarVariable name="mekf_inertia_sigma" valueReference="140" description="Relative 1 sigma of the inertia the MEKF knows: adds (sigma |omega|^2)^2 * 0.2 s to mekf_q_rate (the acceleration error of a wrong inertia)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.05" unit="1" min="0" max="1"/>
+    <ScalarVariable name="mekf_p0_rate" valueReference="140" description="MEKF initial 1 sigma rate error per axis" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2" unit="rad/s" displayUnit="deg/s" min="0"/>
     </ScalarVariable>
     <!-- index 142 -->
-    <ScalarVariable name="mekf_converged_att" valueReference="141" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
+    <ScalarVariable name="mekf_gravity_gradient" valueReference="141" description="Include the gravity-gradient torque in the MEKF model" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 143 -->
-    <ScalarVariable name="mekf_converged_rate" valueReference="142" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    <ScalarVariable name="mekf_inertia_sigma" valueReference="142" description="Relative 1 sigma of the inertia the MEKF knows: adds (sigma |omega|^2)^2 * 0.2 s to mekf_q_rate (the acceleration error of a wrong inertia)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.05" unit="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 144 -->
-    <ScalarVariable name="mekf_reinit_angle" valueReference="143" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mekf_converged_att" valueReference="143" description="Handover needs the MEKF 3 sigma attitude below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad" displayUnit="deg" min="0"/>
+    </ScalarVariable>
+    <!-- index 145 -->
+    <ScalarVariable name="mekf_converged_rate" valueReference="144" description="Handover needs the MEKF 3 sigma rate below this" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="rad/s" displayUnit="deg/s" min="0"/>
+    </ScalarVariable>
+    <!-- index 146 -->
+    <ScalarVariable name="mekf_reinit_angle" valueReference="145" description="Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05" unit="rad" displayUnit="deg" min="0"/>
     </ScalarVariable>
   </ModelVariables>

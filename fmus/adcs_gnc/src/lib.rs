@@ -158,6 +158,10 @@ pub struct Gnc {
     slewing: bool,
     /// The wheel assist's budget (`wheel_assist_budget`), once the rate estimate has converged.
     assist_budget_nms: Option<f64>,
+    /// Start of the present DETUMBLE (0, or the fallback from POINTING) [s].
+    detumble_start_s: f64,
+    /// The growth of the wheel assist's budget with the detumbling's duration has been reported.
+    late_assist_reported: bool,
     /// The momentum the wheel keeps along ẑ_T in POINTING, decided at the handover.
     kept_nms: Option<f64>,
     outputs: GncOutputs,
@@ -230,6 +234,8 @@ impl Gnc {
             dump_start_s: 0.0,
             slewing: false,
             assist_budget_nms: None,
+            detumble_start_s: 0.0,
+            late_assist_reported: false,
             kept_nms: None,
             outputs,
             events: Vec::new(),
@@ -398,6 +404,10 @@ impl Gnc {
             self.events.push(reason);
             self.dump_active = false;
             self.kept_nms = None;
+            if self.modes.mode == Mode::Detumble {
+                self.detumble_start_s = t;
+                self.late_assist_reported = false;
+            }
             if self.modes.mode == Mode::Pointing {
                 // what the wheel keeps is decided now, once (a wheel momentum that followed ΔH
                 // would justify whatever the allocation piled into it)
@@ -588,7 +598,20 @@ impl Gnc {
                     self.assist_budget_nms = Some(self.wheel_assist_budget());
                 }
                 let p = &self.params;
-                let budget = self.assist_budget_nms.unwrap_or(0.0);
+                // the budget fixed at convergence, or the one a long detumbling has grown to
+                let late = self.late_assist_budget(t);
+                if late > 0.0 && !self.late_assist_reported {
+                    self.late_assist_reported = true;
+                    let [t0, t1] = p.detumble_assist_t_s;
+                    self.events.push(format!(
+                        "t = {t:.3} s: DETUMBLE for {:.1} s > detumble_assist_t[1] = {t0:.1} s: the wheel assist's budget grows \
+                         to detumble_wheel_h_max = {:.3} N m s at {t1:.1} s of detumbling (the system momentum gave {:.3} N m s)",
+                        t - self.detumble_start_s,
+                        p.detumble_wheel_h_max_nms,
+                        self.assist_budget_nms.unwrap_or(0.0)
+                    ));
+                }
+                let budget = self.assist_budget_nms.unwrap_or(0.0).max(late);
                 let rw = if p.detumble_wheel_gain_nms > 0.0 && converged && budget > 0.0 {
                     bdot::wheel_assist_torque(
                         p.detumble_wheel_gain_nms,
@@ -718,6 +741,18 @@ impl Gnc {
         }
         let [h0, h1] = p.detumble_assist_h_nms;
         b * ((h - h0) / (h1 - h0)).clamp(0.0, 1.0)
+    }
+
+    /// The wheel assist's budget from the duration τ of this detumbling [N m s]:
+    /// `detumble_wheel_h_max` · clamp((τ − t₀)/(t₁ − t₀), 0, 1) with (t₀, t₁) = `detumble_assist_t`.
+    /// A detumbling that lasts is slow because the field lies along the momentum left (the B-dot
+    /// then removes it at a fraction of its authority, for thousands of seconds): the wheel takes
+    /// that momentum, the body slows, POINTING starts (star tracker, slew) and its dump removes the
+    /// momentum later, with the same magnetic authority, once the field has turned.
+    fn late_assist_budget(&self, t: f64) -> f64 {
+        let p = &self.params;
+        let [t0, t1] = p.detumble_assist_t_s;
+        p.detumble_wheel_h_max_nms * ((t - self.detumble_start_s - t0) / (t1 - t0)).clamp(0.0, 1.0)
     }
 
     /// The momentum of body + wheel that POINTING has to dump (body axes) [N m s], and the

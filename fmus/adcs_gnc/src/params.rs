@@ -41,6 +41,11 @@ pub struct GncParams {
     /// momentum H at the first converged rate estimate, `detumble_wheel_h_max` ·
     /// clamp((H − H₀)/(H₁ − H₀), 0, 1): none below H₀, all from H₁ [N m s].
     pub detumble_assist_h_nms: [f64; 2],
+    /// `detumble_assist_t[1..2]` — (t₀, t₁): a detumbling still going on t₀ after it began gets
+    /// a budget growing with its duration τ, `detumble_wheel_h_max` · clamp((τ − t₀)/(t₁ − t₀), 0, 1),
+    /// where that exceeds the momentum rule above: the slow end of a long detumbling (the field
+    /// along the momentum left) is parked in the wheel, so that POINTING starts [s].
+    pub detumble_assist_t_s: [f64; 2],
     /// `kp[1..3]` — proportional gains [N m/rad].
     pub kp: Vector3<f64>,
     /// `kd[1..3]` — derivative gains [N m s/rad].
@@ -145,6 +150,7 @@ impl Default for GncParams {
             detumble_wheel_gain_nms: 5.0,
             detumble_wheel_h_max_nms: 4.0,
             detumble_assist_h_nms: [8.0, 12.0],
+            detumble_assist_t_s: [9000.0, 10000.0],
             kp: Vector3::new(0.04, 0.04, 0.16),
             kd: Vector3::new(3.3, 3.3, 6.0),
             pointing_rate_limit_rad_s: Vector3::new(2e-3, 2e-3, 5e-3),
@@ -302,6 +308,14 @@ impl GncParams {
             return Err(err(
                 "detumble_assist_h[2]",
                 format!("is {h1:e} N m s; allowed: finite and > detumble_assist_h[1] = {h0:e} N m s"),
+            ));
+        }
+        let [t0, t1] = self.detumble_assist_t_s;
+        non_negative("detumble_assist_t[1]", t0, "s")?;
+        if !(t1 > t0 && t1.is_finite()) {
+            return Err(err(
+                "detumble_assist_t[2]",
+                format!("is {t1:e} s; allowed: finite and > detumble_assist_t[1] = {t0:e} s"),
             ));
         }
         positive_vec("kp", &self.kp, "N m/rad")?;
@@ -490,6 +504,19 @@ mod tests {
         ] {
             let p = GncParams {
                 detumble_assist_h_nms: ramp,
+                ..Default::default()
+            };
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.variable, var, "{ramp:?}: {e}");
+        }
+        for (ramp, var) in [
+            ([-1.0, 10000.0], "detumble_assist_t[1]"),
+            ([8500.0, 8500.0], "detumble_assist_t[2]"),
+            ([8500.0, f64::INFINITY], "detumble_assist_t[2]"),
+            ([f64::NAN, 10000.0], "detumble_assist_t[1]"),
+        ] {
+            let p = GncParams {
+                detumble_assist_t_s: ramp,
                 ..Default::default()
             };
             let e = p.validate().unwrap_err();

@@ -244,6 +244,56 @@ fn wheel_assist_in_detumble() {
     assert_eq!(run(0.0, 0.0), 0.0);
 }
 
+/// Truth: the budget a long detumbling grows (`detumble_assist_t`), by hand — a spin of 0.01
+/// rad/s about +Z (0.62 N m s, below `detumble_assist_h[1]`, so the momentum rule grants
+/// nothing), exact stars, the wheel reporting 0.1 N m s. With (t₀, t₁) = (100, 140) s and
+/// b = 0.2 N m s the budget is b·clamp((t − 100)/40, 0, 1): the wheel command is zero while it
+/// is below |h_rw| (t ≤ 120 s; the MEKF has converged by then), and from there exactly
+/// `bdot::wheel_assist_torque` with that budget, and one event says so. Exact.
+#[test]
+fn a_long_detumbling_grows_the_wheel_budget() {
+    let w = Vector3::new(0.0, 0.0, 0.01);
+    let p = GncParams {
+        mekf_use_mag: false,
+        detumble_wheel_h_max_nms: 0.2,
+        detumble_assist_t_s: [100.0, 140.0],
+        mtq_max_am2: 1e-9,
+        rw_torque_max_nm: 1e-9,
+        handover_rate_rad_s: 1e-3,
+        ..Default::default()
+    };
+    let (gain, tmax) = (p.detumble_wheel_gain_nms, p.rw_torque_max_nm);
+    let mut g = Gnc::new(p).unwrap();
+    let h_rw = 0.1;
+    let mk = |t: f64| {
+        let mut m = meas(&dcm_from_rotation_vector(&(w * t)), t);
+        m.h_rw_nms = h_rw;
+        m
+    };
+    g.initialize(&mk(0.0));
+    let (mut t, mut nonzero) = (0.0, 0);
+    for k in 1..=2000 {
+        let o = g.step(t, 0.1, &mk(k as f64 * 0.1)).clone();
+        t = k as f64 * 0.1;
+        assert_eq!(o.mode, Mode::Detumble);
+        if t < 90.0 {
+            continue;
+        }
+        assert!(g.mekf().rate_3sigma_rad_s() < 1e-3, "t = {t}");
+        let budget = 0.2 * ((t - 100.0) / 40.0).clamp(0.0, 1.0);
+        let expect = adcs_gnc::bdot::wheel_assist_torque(gain, o.omega_bn_b_est_rad_s.z, h_rw, tmax, budget);
+        assert_eq!(o.rw_torque_cmd_nm, expect, "t = {t}");
+        if t <= 120.0 - 1e-9 {
+            assert_eq!(o.rw_torque_cmd_nm, 0.0, "t = {t}");
+        } else if o.rw_torque_cmd_nm != 0.0 {
+            nonzero += 1;
+        }
+    }
+    assert!(nonzero > 700, "{nonzero}");
+    let events = g.take_events().join("\n");
+    assert_eq!(events.matches("detumble_assist_t[1] = 100.0 s").count(), 1, "{events}");
+}
+
 /// Truth: the momentum dump before the slew through `Gnc` — a body at rest (exact stars), the
 /// wheel reporting 2 N m s > `pointing_unload_h` at the handover: the switch is followed by the
 /// dump (event, `momentum_dump` output), whose dipole stays within ±30 A m² and whose wheel
