@@ -236,6 +236,19 @@ fn non_negative(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     }
 }
 
+/// A ramp (x₀, x₁) of `variable[1..2]`: 0 ≤ x₀ < x₁, both finite.
+fn ramp(variable: &str, [x0, x1]: [f64; 2], unit: &str) -> Result<(), ParamError> {
+    non_negative(&format!("{variable}[1]"), x0, unit)?;
+    if x1 > x0 && x1.is_finite() {
+        Ok(())
+    } else {
+        Err(err(
+            &format!("{variable}[2]"),
+            format!("is {x1:e} {unit}; allowed: finite and > {variable}[1] = {x0:e} {unit}"),
+        ))
+    }
+}
+
 fn positive_vec(variable: &str, v: &Vector3<f64>, unit: &str) -> Result<(), ParamError> {
     for i in 0..3 {
         if !(v[i].is_finite() && v[i] > 0.0) {
@@ -302,22 +315,8 @@ impl GncParams {
             self.detumble_wheel_h_max_nms,
             "N m s",
         )?;
-        let [h0, h1] = self.detumble_assist_h_nms;
-        non_negative("detumble_assist_h[1]", h0, "N m s")?;
-        if !(h1 > h0 && h1.is_finite()) {
-            return Err(err(
-                "detumble_assist_h[2]",
-                format!("is {h1:e} N m s; allowed: finite and > detumble_assist_h[1] = {h0:e} N m s"),
-            ));
-        }
-        let [t0, t1] = self.detumble_assist_t_s;
-        non_negative("detumble_assist_t[1]", t0, "s")?;
-        if !(t1 > t0 && t1.is_finite()) {
-            return Err(err(
-                "detumble_assist_t[2]",
-                format!("is {t1:e} s; allowed: finite and > detumble_assist_t[1] = {t0:e} s"),
-            ));
-        }
+        ramp("detumble_assist_h", self.detumble_assist_h_nms, "N m s")?;
+        ramp("detumble_assist_t", self.detumble_assist_t_s, "s")?;
         positive_vec("kp", &self.kp, "N m/rad")?;
         positive_vec("kd", &self.kd, "N m s/rad")?;
         positive_vec(
@@ -496,31 +495,20 @@ mod tests {
         };
         assert_eq!(p.validate().unwrap_err().variable, "pointing_unload_h");
         // the ramp of the wheel assist and the gyroscopic slew limit
-        for (ramp, var) in [
-            ([-1.0, 12.0], "detumble_assist_h[1]"),
-            ([8.0, 8.0], "detumble_assist_h[2]"),
-            ([8.0, f64::INFINITY], "detumble_assist_h[2]"),
-            ([f64::NAN, 12.0], "detumble_assist_h[1]"),
+        let h = |r| GncParams { detumble_assist_h_nms: r, ..Default::default() };
+        let t = |r| GncParams { detumble_assist_t_s: r, ..Default::default() };
+        for (p, var) in [
+            (h([-1.0, 12.0]), "detumble_assist_h[1]"),
+            (h([8.0, 8.0]), "detumble_assist_h[2]"),
+            (h([8.0, f64::INFINITY]), "detumble_assist_h[2]"),
+            (h([f64::NAN, 12.0]), "detumble_assist_h[1]"),
+            (t([-1.0, 10000.0]), "detumble_assist_t[1]"),
+            (t([8500.0, 8500.0]), "detumble_assist_t[2]"),
+            (t([8500.0, f64::INFINITY]), "detumble_assist_t[2]"),
+            (t([f64::NAN, 10000.0]), "detumble_assist_t[1]"),
         ] {
-            let p = GncParams {
-                detumble_assist_h_nms: ramp,
-                ..Default::default()
-            };
             let e = p.validate().unwrap_err();
-            assert_eq!(e.variable, var, "{ramp:?}: {e}");
-        }
-        for (ramp, var) in [
-            ([-1.0, 10000.0], "detumble_assist_t[1]"),
-            ([8500.0, 8500.0], "detumble_assist_t[2]"),
-            ([8500.0, f64::INFINITY], "detumble_assist_t[2]"),
-            ([f64::NAN, 10000.0], "detumble_assist_t[1]"),
-        ] {
-            let p = GncParams {
-                detumble_assist_t_s: ramp,
-                ..Default::default()
-            };
-            let e = p.validate().unwrap_err();
-            assert_eq!(e.variable, var, "{ramp:?}: {e}");
+            assert_eq!(e.variable, var, "{e}");
         }
         let e = GncParams {
             detumble_assist_h_nms: [8.0, 7.0],

@@ -186,6 +186,19 @@ fn detumble_command_dissipates() {
     assert_eq!(o.rw_torque_cmd_nm, 0.0);
 }
 
+/// Parameters of the wheel-assist tests on a slow spin: stars only, a budget of 0.2 N m s, the
+/// actuators' limits tiny (the scripted motion does not feel the commands), no handover.
+fn slow_spin_params() -> GncParams {
+    GncParams {
+        mekf_use_mag: false,
+        detumble_wheel_h_max_nms: 0.2,
+        mtq_max_am2: 1e-9,
+        rw_torque_max_nm: 1e-9,
+        handover_rate_rad_s: 1e-3,
+        ..Default::default()
+    }
+}
+
 /// Truth: the wheel assist of DETUMBLE through `Gnc` — a body spinning at 0.01 rad/s about +Z
 /// (a principal axis, so the scripted motion is torque-free; actuator limits set tiny so that
 /// the commands do not matter for it), exact stars. The wheel command is zero until the MEKF
@@ -198,16 +211,11 @@ fn wheel_assist_in_detumble() {
     let w = Vector3::new(0.0, 0.0, 0.01);
     let run = |gain: f64, h_rw: f64| {
         let p = GncParams {
-            mekf_use_mag: false,
             detumble_wheel_gain_nms: gain,
             // a budget granted whole: the momentum of the spin, 0.62 N m s, is above
             // detumble_assist_h[2] (`Gnc::wheel_assist_budget`)
-            detumble_wheel_h_max_nms: 0.2,
             detumble_assist_h_nms: [0.4, 0.6],
-            mtq_max_am2: 1e-9,
-            rw_torque_max_nm: 1e-9,
-            handover_rate_rad_s: 1e-3,
-            ..Default::default()
+            ..slow_spin_params()
         };
         let tmax = p.rw_torque_max_nm;
         let cap = p.detumble_wheel_h_max_nms;
@@ -254,13 +262,8 @@ fn wheel_assist_in_detumble() {
 fn a_long_detumbling_grows_the_wheel_budget() {
     let w = Vector3::new(0.0, 0.0, 0.01);
     let p = GncParams {
-        mekf_use_mag: false,
-        detumble_wheel_h_max_nms: 0.2,
         detumble_assist_t_s: [100.0, 140.0],
-        mtq_max_am2: 1e-9,
-        rw_torque_max_nm: 1e-9,
-        handover_rate_rad_s: 1e-3,
-        ..Default::default()
+        ..slow_spin_params()
     };
     let (gain, tmax) = (p.detumble_wheel_gain_nms, p.rw_torque_max_nm);
     let mut g = Gnc::new(p).unwrap();
