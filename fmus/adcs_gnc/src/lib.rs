@@ -171,6 +171,12 @@ pub struct Gnc {
     warnings: Warnings,
 }
 
+/// clamp((x − x₀)/(x₁ − x₀), 0, 1): the share of a budget ramp (`detumble_assist_h`,
+/// `detumble_assist_t`) reached at x.
+fn ramp_fraction(x: f64, [x0, x1]: [f64; 2]) -> f64 {
+    ((x - x0) / (x1 - x0)).clamp(0.0, 1.0)
+}
+
 fn finite3(v: &Vector3<f64>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -739,8 +745,7 @@ impl Gnc {
         if !(b > 0.0 && h.is_finite()) {
             return 0.0;
         }
-        let [h0, h1] = p.detumble_assist_h_nms;
-        b * ((h - h0) / (h1 - h0)).clamp(0.0, 1.0)
+        b * ramp_fraction(h, p.detumble_assist_h_nms)
     }
 
     /// The wheel assist's budget from the duration τ of this detumbling [N m s]:
@@ -751,8 +756,7 @@ impl Gnc {
     /// momentum later, with the same magnetic authority, once the field has turned.
     fn late_assist_budget(&self, t: f64) -> f64 {
         let p = &self.params;
-        let [t0, t1] = p.detumble_assist_t_s;
-        p.detumble_wheel_h_max_nms * ((t - self.detumble_start_s - t0) / (t1 - t0)).clamp(0.0, 1.0)
+        p.detumble_wheel_h_max_nms * ramp_fraction(t - self.detumble_start_s, p.detumble_assist_t_s)
     }
 
     /// The momentum of body + wheel that POINTING has to dump (body axes) [N m s], and the
