@@ -169,6 +169,18 @@ def repoint_log_proxy():
     addLoggerProxy(ctypes.byref(cb))
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _temporary_files_inside_pytest_basetemp(tmp_path_factory):
+    """fmpy unzips every FMU it opens with tempfile.mkdtemp() and leaves the directory behind
+    (dozens per run, about 1 MB each); point Python's temporary directory at pytest's own base
+    directory for the session, which pytest prunes (the last three runs are kept)."""
+    d = tmp_path_factory.mktemp("tempfile")
+    old = tempfile.tempdir
+    tempfile.tempdir = str(d)
+    yield
+    tempfile.tempdir = old
+
+
 @pytest.fixture(autouse=True)
 def _log_proxy_outlives_each_test():
     """After every test, point fmpy's process-wide formatting proxy back at a logger that lives
