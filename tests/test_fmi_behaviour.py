@@ -4,6 +4,7 @@ instances and threads, FMU states, reset, memory. Each unit is driven with its d
 parameters and inputs."""
 
 import ctypes
+import os
 import subprocess
 import sys
 import threading
@@ -289,7 +290,9 @@ b.time = {t0!r}
 np.save({str(tmpdir_path / 'out.npy')!r}, run(b, 15))
 b.free()
 """
-    subprocess.run([sys.executable, "-c", script], check=True, cwd=str(ROOT / "tests"))
+    # TMPDIR: the second process unzips the FMU into this test's directory, removed after it.
+    env = {**os.environ, "TMPDIR": str(tmpdir_path)}
+    subprocess.run([sys.executable, "-c", script], check=True, cwd=str(ROOT / "tests"), env=env)
     np.testing.assert_array_equal(np.load(tmpdir_path / "out.npy"), expected)
 
 
