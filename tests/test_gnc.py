@@ -98,12 +98,13 @@ def noisy_star(rng, s, sigma):
 # ----------------------------------------------------------------------------- FMU helpers
 
 
-def gnc(events=False, **params):
-    """A fresh adcs_gnc instance, initialised with `params` (parameters and t = 0 inputs)."""
+def gnc(events=False, start=0.0, **params):
+    """A fresh adcs_gnc instance, initialised with `params` (parameters and the inputs at the
+    start time `start`)."""
     u = Unit("adcs_gnc")
     if events:
         u.slave.setDebugLogging(True, ["logEvents"])
-    return u.init(**params)
+    return u.init(start=start, **params)
 
 
 def do_step(u, h=H):
@@ -515,18 +516,19 @@ R_N_FIXED = 6878e3 * np.array([np.cos(np.radians(30)), 0.0, np.sin(np.radians(30
 SYNTH_PARAMS = dict(field_model=0, mekf_inertia_sigma=0.0)
 
 
-def fly(truth, duration, params=None, st_sigma=10 * ARCSEC, mag_sigma=5e-9, events=True, hook=None):
+def fly(truth, duration, params=None, st_sigma=10 * ARCSEC, mag_sigma=5e-9, events=True, hook=None, start=0.0):
     """Closed loop GNC FMU <-> Truth, 0.1 s steps, magnetometer every step (mag_seq),
     stars every second step (5 Hz, st_seq). Records the truth and the GNC outputs at each
     instant t_k = k h (the outputs after the step ending at t_k; the command they contain
-    is the one held over [t_k, t_k + h]). `hook(k, t, inputs)` may alter the inputs."""
+    is the one held over [t_k, t_k + h]). `hook(k, t, inputs)` may alter the inputs. The FMU's
+    clock starts at `start` (its startTime); t_k counts from there."""
     params = dict(SYNTH_PARAMS, **(params or {}))
     s, v = truth.stars(st_sigma)
     inputs = dict(mag_b=truth.mag(mag_sigma), mag_valid=True, mag_seq=1, h_rw=truth.h, r_N=truth.r_n,
                   **star_inputs(s, v, 1))
     if hook:
         hook(0, 0.0, inputs)
-    u = gnc(events=events, **params, **inputs)
+    u = gnc(events=events, start=start, **params, **inputs)
     outs = ["m_cmd", "rw_torque_cmd", "A_BN_est", "omega_BN_B_est", "P_diag", "tau_demand_B"]
     names = [n for b in outs for n in u.names(b)]
     vrs = [u.vr[n] for n in names]
@@ -655,6 +657,24 @@ def test_handover_waits_for_the_mekf():
     ev = [m for s, c, m in r["messages"] if c == "logEvents"]
     assert any("MEKF initialised" in m and "t = 20.000 s" in m for m in ev), ev
     assert sum("DETUMBLE -> POINTING" in m for m in ev) == 1, ev
+
+
+def test_a_start_time_changes_nothing_but_the_clock():
+    """Truth: the run from t = 0 (same truth, same seed). With startTime = 86 400 s and the
+    time-independent aligned field (SYNTH_PARAMS), the detumbling of fast_run's truth gives the
+    same commands at the same time since the start: the GNC times the detumbling from its start
+    (detumble_assist_t = (20, 40) s here, so the late wheel budget acts within the 60 s; before,
+    it was full from the first step). Tolerance 1e-6 relative: the two clocks differ by rounding
+    (86 400 + k h), which the magnetometer's sample interval sees."""
+    runs = [fly(Truth(A0_SYNTH, [0.012, -0.015, 0.014], R_N_FIXED, seed=2), 60.0,
+                params=dict(detumble_assist_t=[20.0, 40.0]), start=t0, events=False) for t0 in (0.0, 86400.0)]
+    a, b = runs
+    assert (a["mode"] == 1).all()  # DETUMBLE throughout
+    t = a["t"]
+    assert np.all(a["rw"][t < 19.95] == 0.0) and np.any(a["rw"][t > 20.05] != 0.0)
+    for k in ("rw", "m_cmd", "w_est"):
+        scale = np.max(np.abs(a[k]))
+        np.testing.assert_allclose(b[k], a[k], rtol=0, atol=1e-6 * scale, err_msg=k)
 
 
 def test_mode_switch_is_logged_with_its_reason(slow_run):

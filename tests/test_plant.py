@@ -664,6 +664,34 @@ def test_orbit_matches_kepler_and_closes(plant, name):
     assert rm.min() > el["a"] * (1 - el["e"]) - 1.0 and rm.max() < el["a"] * (1 + el["e"]) + 1.0
 
 
+def test_a_start_time_is_time_since_epoch(plant):
+    """Truth: kepler_state and dipole_field of this file at absolute time. An importer's
+    startTime T = 12 345.6 s is time since epoch, as MISSION.md's frames are (the Earth-fixed
+    frame is aligned with N at t = 0, orbit_nu0 is the true anomaly at t = 0): at the start,
+    r_N and v_N are Kepler's at T and b_N is the tilted dipole turned by omega_E T; after 20
+    steps of 1 s, those at T + 20 s. The attitude, rate and wheel momentum of the parameters are
+    the state at T. Tolerances as the orbit test (1 m, 1e-3 m/s), b_N 1e-12 relative at the
+    reported position. Discriminates: the orbit at t = 0 is thousands of km away."""
+    el = ORBITS["general"]
+    t0 = 12345.6
+    w0 = [0.01, -0.02, 0.005]
+    plant.init(start=t0, orbit_a=el["a"], orbit_e=el["e"], orbit_i=el["i"], orbit_raan=el["raan"],
+               orbit_argp=el["argp"], orbit_nu0=el["nu0"], field_model=1, omega0_BN_B=w0, **QUIET)
+    np.testing.assert_array_equal(plant.get("omega_BN_B"), w0)
+    np.testing.assert_array_equal(plant.get("A_BN"), np.eye(3))
+    for k in range(2):
+        t = t0 + 20.0 * k
+        r_k, v_k = kepler_state(np.array([t]), **el)
+        r, v, b = plant.get("r_N"), plant.get("v_N"), plant.get("b_N")
+        assert np.linalg.norm(r - r_k[0]) < 1.0, (t, r - r_k[0])
+        assert np.linalg.norm(v - v_k[0]) < 1e-3
+        want = dipole_field(r, t, 1)
+        assert np.linalg.norm(b - want) < 1e-12 * np.linalg.norm(want)
+        assert np.linalg.norm(r - kepler_state(np.array([t - t0]), **el)[0][0]) > 1e6
+        for _ in range(20):
+            plant.step(1.0)
+
+
 # ----------------------------------------------------------------------------- wheel
 
 

@@ -111,7 +111,7 @@ pub fn direct_loop(
     let mut o = plant.outputs();
     sensors.initial_sample_at(0.0, &o.a_bn, &o.b_b_t);
     let (mut mag_seq, mut st_seq) = (sensors.mag().seq, sensors.stars().seq);
-    let out = gnc.initialize(&measurements(&sensors, &o, true, true));
+    let out = gnc.initialize(0.0, &measurements(&sensors, &o, true, true));
     let mut cmd = PlantCommand { m_cmd_b_am2: out.m_cmd_b_am2, rw_torque_cmd_nm: out.rw_torque_cmd_nm };
     for m in 1..=stop_tick {
         let t = time(m - 1);

@@ -264,13 +264,17 @@ impl Gnc {
         self.t_s
     }
 
-    /// Takes the measurements at t = 0 (all samples count as new) and computes the first command.
-    pub fn initialize(&mut self, meas: &Measurements) -> &GncOutputs {
-        self.t_s = 0.0;
+    /// Takes the measurements at the start time `t_start_s` [s since epoch] (all samples count as
+    /// new) and computes the first command. The detumbling's duration (`detumble_assist_t`) is
+    /// counted from here; the onboard field model turns the Earth by ω_E·t, t since epoch.
+    pub fn initialize(&mut self, t_start_s: f64, meas: &Measurements) -> &GncOutputs {
+        self.t_s = t_start_s;
+        self.detumble_start_s = t_start_s;
+        self.dump_start_s = t_start_s;
         let mut m = *meas;
         m.mag_new = true;
         m.st_new = true;
-        self.process(0.0, 0.0, &m);
+        self.process(t_start_s, 0.0, &m);
         &self.outputs
     }
 

@@ -44,7 +44,7 @@ fn initialize_takes_the_q_method() {
         ..Default::default()
     })
     .unwrap();
-    let o = g.initialize(&meas(&a, 0.0)).clone();
+    let o = g.initialize(0.0, &meas(&a, 0.0)).clone();
     assert!(o.qm_valid && o.mekf_initialised);
     assert!(principal_angle(&o.a_bn_qm, &a) < 1e-9);
     assert!(principal_angle(&o.a_bn_est, &a) < 1e-9);
@@ -59,7 +59,7 @@ fn serde_round_trip_is_bit_identical() {
     let mut g = Gnc::new(GncParams::default()).unwrap();
     let w = Vector3::new(0.01, -0.02, 0.015);
     let mut t = 0.0;
-    g.initialize(&meas(&Matrix3::identity(), 0.0));
+    g.initialize(0.0, &meas(&Matrix3::identity(), 0.0));
     for _ in 0..50 {
         let a = dcm_from_rotation_vector(&(w * (t + 0.1)));
         g.step(t, 0.1, &meas(&a, t + 0.1));
@@ -99,7 +99,7 @@ fn bad_input_gives_safe_commands() {
         h_rw_nms: f64::NAN,
         r_n_m: nan,
     };
-    let o = g.initialize(&bad).clone();
+    let o = g.initialize(0.0, &bad).clone();
     assert!(!o.qm_valid && !o.mekf_initialised);
     assert_eq!(o.m_cmd_b_am2, Vector3::zeros());
     assert_eq!(o.rw_torque_cmd_nm, 0.0);
@@ -175,7 +175,7 @@ fn detumble_command_dissipates() {
             ..Default::default()
         }
     };
-    g.initialize(&mk(0.0));
+    g.initialize(0.0, &mk(0.0));
     for _ in 0..100 {
         g.step(t, 0.1, &mk(t + 0.1));
         t += 0.1;
@@ -225,7 +225,7 @@ fn wheel_assist_in_detumble() {
             m.h_rw_nms = h_rw;
             m
         };
-        g.initialize(&mk(0.0));
+        g.initialize(0.0, &mk(0.0));
         let mut converged_once = false;
         let mut t = 0.0;
         for _ in 0..600 {
@@ -255,11 +255,24 @@ fn wheel_assist_in_detumble() {
 /// Truth: the budget a long detumbling grows (`detumble_assist_t`), by hand — a spin of 0.01
 /// rad/s about +Z (0.62 N m s, below `detumble_assist_h[1]`, so the momentum rule grants
 /// nothing), exact stars, the wheel reporting 0.1 N m s. With (t₀, t₁) = (100, 140) s and
-/// b = 0.2 N m s the budget is b·clamp((t − 100)/40, 0, 1): the wheel command is zero while it
-/// is below |h_rw| (t ≤ 120 s; the MEKF has converged by then), and from there exactly
-/// `bdot::wheel_assist_torque` with that budget, and one event says so. Exact.
+/// b = 0.2 N m s the budget is b·clamp((τ − 100)/40, 0, 1), τ the time since the start: the
+/// wheel command is zero while it is below |h_rw| (τ ≤ 120 s; the MEKF has converged by then),
+/// and from there exactly `bdot::wheel_assist_torque` with that budget, and one event says so.
+/// Exact.
 #[test]
 fn a_long_detumbling_grows_the_wheel_budget() {
+    late_budget_by_hand(0.0);
+}
+
+/// The same from a start time of one day (`Gnc::initialize` at t = 86 400 s, as an importer's
+/// startTime): the detumbling's duration is counted from the start, not from t = 0, so nothing
+/// changes (before, the budget was full at the first step).
+#[test]
+fn the_detumbling_is_timed_from_the_start_time() {
+    late_budget_by_hand(86_400.0);
+}
+
+fn late_budget_by_hand(t_start: f64) {
     let w = Vector3::new(0.0, 0.0, 0.01);
     let p = GncParams {
         detumble_assist_t_s: [100.0, 140.0],
@@ -268,26 +281,27 @@ fn a_long_detumbling_grows_the_wheel_budget() {
     let (gain, tmax) = (p.detumble_wheel_gain_nms, p.rw_torque_max_nm);
     let mut g = Gnc::new(p).unwrap();
     let h_rw = 0.1;
-    let mk = |t: f64| {
-        let mut m = meas(&dcm_from_rotation_vector(&(w * t)), t);
+    let mk = |tau: f64| {
+        let mut m = meas(&dcm_from_rotation_vector(&(w * tau)), t_start + tau);
         m.h_rw_nms = h_rw;
         m
     };
-    g.initialize(&mk(0.0));
-    let (mut t, mut nonzero) = (0.0, 0);
+    g.initialize(t_start, &mk(0.0));
+    let (mut t, mut nonzero) = (t_start, 0);
     for k in 1..=2000 {
-        let o = g.step(t, 0.1, &mk(k as f64 * 0.1)).clone();
-        t = k as f64 * 0.1;
+        let tau = k as f64 * 0.1;
+        let o = g.step(t, 0.1, &mk(tau)).clone();
+        t = t_start + tau;
         assert_eq!(o.mode, Mode::Detumble);
-        if t < 90.0 {
+        if tau < 90.0 {
             continue;
         }
-        assert!(g.mekf().rate_3sigma_rad_s() < 1e-3, "t = {t}");
-        let budget = 0.2 * ((t - 100.0) / 40.0).clamp(0.0, 1.0);
+        assert!(g.mekf().rate_3sigma_rad_s() < 1e-3, "tau = {tau}");
+        let budget = 0.2 * ((tau - 100.0) / 40.0).clamp(0.0, 1.0);
         let expect = adcs_gnc::bdot::wheel_assist_torque(gain, o.omega_bn_b_est_rad_s.z, h_rw, tmax, budget);
-        assert_eq!(o.rw_torque_cmd_nm, expect, "t = {t}");
-        if t <= 120.0 - 1e-9 {
-            assert_eq!(o.rw_torque_cmd_nm, 0.0, "t = {t}");
+        assert_eq!(o.rw_torque_cmd_nm, expect, "tau = {tau}");
+        if tau <= 120.0 - 1e-6 {
+            assert_eq!(o.rw_torque_cmd_nm, 0.0, "tau = {tau}");
         } else if o.rw_torque_cmd_nm != 0.0 {
             nonzero += 1;
         }
@@ -318,7 +332,7 @@ fn momentum_dump_before_the_slew() {
         m.h_rw_nms = h;
         m
     };
-    g.initialize(&mk(0.0, 2.0));
+    g.initialize(0.0, &mk(0.0, 2.0));
     let mut t = 0.0;
     let mut dumping_steps = 0;
     for _ in 0..3000 {

@@ -121,6 +121,20 @@ pub struct Plant {
 impl Plant {
     /// A plant at t = 0 from validated `params` (the first refusal is returned).
     pub fn new(params: PlantParams) -> Result<Plant, ParamError> {
+        Plant::new_at(params, 0.0)
+    }
+
+    /// A plant starting at `t_start_s` [s since epoch]: the orbit is where Kepler's equation puts
+    /// it at that time (`orbit_nu0` is the true anomaly at t = 0) and the Earth-fixed frame has
+    /// turned by ω_E·t_start_s; the attitude, rate and wheel momentum of `params` are the state at
+    /// `t_start_s`. A start time that is not finite is refused.
+    pub fn new_at(params: PlantParams, t_start_s: f64) -> Result<Plant, ParamError> {
+        if !t_start_s.is_finite() {
+            return Err(ParamError {
+                variable: "startTime".into(),
+                message: format!("startTime = {t_start_s} refused: must be finite"),
+            });
+        }
         params.validate()?;
         let env_model = EnvironmentModel::new(&params).ok_or_else(|| ParamError {
             variable: "field_g10".into(),
@@ -143,9 +157,9 @@ impl Plant {
                 torque_max_nm: params.rw_torque_max_nm,
                 h_limit_nms: params.rw_h_limit_nms(),
             },
-            t_s: 0.0,
+            t_s: t_start_s,
             state,
-            env: env_model.at(0.0),
+            env: env_model.at(t_start_s),
             env_model,
             m_applied_b_am2: Vector3::zeros(),
             rw_torque_applied_nm: 0.0,
@@ -273,7 +287,7 @@ impl Plant {
         self.t_s = t_end;
     }
 
-    /// Everything at the current time (valid at t = 0 right after [`Plant::new`]; the applied
+    /// Everything at the current time (valid at the start right after [`Plant::new_at`]; the applied
     /// actuator values are those of the last command, zero before the first step).
     pub fn outputs(&self) -> PlantOutputs {
         let s = &self.state;

@@ -355,6 +355,41 @@ fn orbit_closes_and_initial_outputs_are_consistent() {
     assert!((v * v - vv).abs() < 1e-12 * vv);
 }
 
+/// Truth: a start time T (an importer's startTime) is time since epoch, as MISSION.md's frames
+/// are (Earth-fixed frame aligned with N at t = 0). With T one orbital period, two-body
+/// periodicity puts the spacecraft back at perigee, r = a(1 − e) along X_N (1e-3 m: Kepler's
+/// equation to rounding), and the Earth has turned by θ = ω_E T: the field there equals
+/// R_z(θ) times the field at t = 0 of an orbit whose node is θ less (the same point of the
+/// Earth-fixed frame), 1e-9 relative. The body state is the parameters' (the state at T); a start
+/// time that is not finite is refused.
+#[test]
+fn a_start_time_puts_the_orbit_and_the_earth_where_they_are_then() {
+    let p = PlantParams::default();
+    let period = Plant::new(p.clone()).unwrap().orbit_period_s();
+    let plant = Plant::new_at(p.clone(), period).unwrap();
+    assert_eq!(plant.time_s(), period);
+    let o = plant.outputs();
+    let perigee = Vector3::new(p.orbit.a_m * (1.0 - p.orbit.e), 0.0, 0.0);
+    assert!((o.r_n_m - perigee).norm() < 1e-3, "{:?}", o.r_n_m - perigee);
+    assert_eq!(o.omega_bn_b_rad_s, p.omega0_bn_b_rad_s);
+    assert_eq!(o.h_rw_nms, p.h_rw0_nms);
+
+    let theta = OMEGA_EARTH_RAD_S * period;
+    let mut same_point = p.clone();
+    same_point.orbit.raan_rad -= theta;
+    let b0 = Plant::new(same_point).unwrap().outputs().b_n_t;
+    let rz = Matrix3::new(theta.cos(), -theta.sin(), 0.0, theta.sin(), theta.cos(), 0.0, 0.0, 0.0, 1.0);
+    let expect = rz * b0;
+    assert!((o.b_n_t - expect).norm() < 1e-9 * expect.norm(), "{:?} vs {expect:?}", o.b_n_t);
+    // and it is not the field at t = 0 (the Earth has turned by 1.4 rad)
+    assert!((o.b_n_t - Plant::new(p.clone()).unwrap().outputs().b_n_t).norm() > 0.1 * expect.norm());
+
+    for t in [f64::NAN, f64::INFINITY] {
+        let e = Plant::new_at(p.clone(), t).unwrap_err();
+        assert!(e.message.contains("startTime") && e.message.contains("finite"), "{e:?}");
+    }
+}
+
 /// Truth: the torque outputs are the formulas at the current state (m × b, 3μ/r³ r̂ × J r̂),
 /// with the saturated dipole; all to rounding (1e-15 relative).
 #[test]

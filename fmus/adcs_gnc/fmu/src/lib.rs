@@ -364,13 +364,13 @@ impl Model for GncFmu {
         Ok(GncFmu { gnc: None, tracker: SampleTracker::default() })
     }
 
-    fn setup(&mut self, v: &Vars, values: &mut Values, _t_start: f64, log: &mut Log) -> Result<(), String> {
+    fn setup(&mut self, v: &Vars, values: &mut Values, t_start: f64, log: &mut Log) -> Result<(), String> {
         let params = read_params(v, values)?;
         let mut gnc = Gnc::new(params).map_err(|e| e.to_string())?;
         self.tracker = SampleTracker::default();
         let _ = self.tracker.update(values, v);
         let meas = measurements(v, values, true, true);
-        write_outputs(v, values, gnc.initialize(&meas));
+        write_outputs(v, values, gnc.initialize(t_start, &meas));
         forward_events(&mut gnc, log);
         self.gnc = Some(gnc);
         Ok(())

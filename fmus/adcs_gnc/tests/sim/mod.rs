@@ -215,7 +215,7 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
     let gnc_b = |x: &Truth, t: f64| {
         (x.a * field.b_n(&kepler_position(sc.a_m, sc.e, sc.i_rad, t), t)).normalize()
     };
-    let mut out = gnc.initialize(&sense(&x, 0.0, true, &mut rng)).clone();
+    let mut out = gnc.initialize(0.0, &sense(&x, 0.0, true, &mut rng)).clone();
     let h = sc.h_gnc_s;
     let n_steps = (sc.duration_s / h).round() as usize;
     let n_sub = 2;

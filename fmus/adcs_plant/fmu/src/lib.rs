@@ -197,9 +197,9 @@ impl Model for PlantFmu {
         Ok(PlantFmu { plant: None })
     }
 
-    fn setup(&mut self, v: &Vars, values: &mut Values, _t_start: f64, _log: &mut Log) -> Result<(), String> {
+    fn setup(&mut self, v: &Vars, values: &mut Values, t_start: f64, _log: &mut Log) -> Result<(), String> {
         let params = read_params(v, values)?;
-        let plant = Plant::new(params).map_err(|e| e.to_string())?;
+        let plant = Plant::new_at(params, t_start).map_err(|e| e.to_string())?;
         write_outputs(v, values, &plant.outputs());
         self.plant = Some(plant);
         Ok(())
