@@ -730,7 +730,7 @@ mod tests {
                 r_n_m: None,
             };
             f.propagate(&inp, h, 1e-14, 1e-13);
-            if step % 2 == 0 {
+            if step.is_multiple_of(2) {
                 let bore = a_true.transpose() * Vector3::z();
                 let mut seen: Vec<&Vector3<f64>> = cat
                     .iter()
@@ -805,7 +805,7 @@ mod tests {
         // started as the GNC starts it: from the stars' attitude, rate 0, the default P₀
         f.initialise(Quat::from_dcm(&a_true), Vector3::zeros(), 1e-2, 0.2);
         let (mut worst_att, mut worst_rate) = (0.0f64, 0.0f64);
-        for step in 1..=3000 {
+        for step in 1..=3000_u32 {
             for _ in 0..10 {
                 (a_true, w_true) = torque_free_rk4(&a_true, &w_true, &j_true, &j_true_inv, 0.01);
             }
@@ -820,7 +820,7 @@ mod tests {
                 r_n_m: None,
             };
             f.propagate(&inp, 0.1, 1e-14, 1e-13);
-            if step % 2 == 0 {
+            if step.is_multiple_of(2) {
                 let bore = a_true.transpose() * Vector3::z();
                 for v in cat.iter().filter(|v| v.dot(&bore) > 30f64.to_radians().cos()).take(4) {
                     let s = a_true * v;

@@ -459,8 +459,10 @@ mod tests {
         assert_eq!(e.variable, "kd[2]");
         assert!(e.to_string().contains("> 0"), "{e}");
 
-        let mut p = GncParams::default();
-        p.bdot_tau_s = f64::NAN;
+        let p = GncParams {
+            bdot_tau_s: f64::NAN,
+            ..Default::default()
+        };
         assert_eq!(p.validate().unwrap_err().variable, "bdot_tau");
 
         let mut p = GncParams::default();
@@ -471,8 +473,10 @@ mod tests {
         p.a_target_bn[(0, 0)] = 2.0;
         assert_eq!(p.validate().unwrap_err().variable, "A_BN_target");
 
-        let mut p = GncParams::default();
-        p.mtq_max_am2 = -30.0;
+        let p = GncParams {
+            mtq_max_am2: -30.0,
+            ..Default::default()
+        };
         let e = p.validate().unwrap_err();
         assert_eq!(e.variable, "mtq_max");
         assert!(e.to_string().contains("-3e1"), "{e}");

@@ -26,9 +26,9 @@ fn meas(a: &Matrix3<f64>, t: f64) -> Measurements {
         r_n_m: Vector3::new(6878e3 * (1e-3 * t).cos(), 6878e3 * (1e-3 * t).sin(), 0.0),
         ..Default::default()
     };
-    for k in 0..4 {
-        m.st_s_b[k] = s[k];
-        m.st_v_n[k] = a.transpose() * s[k];
+    for (k, s_k) in s.iter().enumerate() {
+        m.st_s_b[k] = *s_k;
+        m.st_v_n[k] = a.transpose() * s_k;
     }
     m
 }
@@ -153,8 +153,10 @@ fn new_refuses_bad_parameters() {
     p.kp[0] = -1.0;
     let e = Gnc::new(p).unwrap_err();
     assert_eq!(e.variable, "kp[1]");
-    let mut p = GncParams::default();
-    p.inertia_b_kg_m2 = Matrix3::zeros();
+    let p = GncParams {
+        inertia_b_kg_m2: Matrix3::zeros(),
+        ..Default::default()
+    };
     assert_eq!(Gnc::new(p).unwrap_err().variable, "J");
 }
 

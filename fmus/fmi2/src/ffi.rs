@@ -1,6 +1,17 @@
 //! The C side of every FMI 2.0 function, generic over the model. `export_fmi2!` wraps these in
 //! `#[no_mangle] extern "C"` symbols. Every entry checks its pointers, runs the state-machine
 //! check, and catches panics: a panic becomes `fmi2Fatal` and a log line, never an abort.
+//!
+//! # Safety (every `pub unsafe fn` here)
+//!
+//! The caller is the importer, through the symbols of `export_fmi2!`, and must keep the FMI 2.0
+//! contract of the function of the same name: a component is one this library returned from
+//! `fmi2Instantiate` and has not freed (a null one is refused, and a foreign one is detected by
+//! its magic number where that is possible); the arrays are valid for the `nvr` elements given;
+//! strings are NUL-terminated; an `fmi2FMUstate` is one this library made and has not freed. What
+//! can be checked (null pointers, the call sequence, value references, values) is checked and
+//! refused with `fmi2Error` and a log message.
+#![allow(clippy::missing_safety_doc)] // the contract above holds for every function of the module
 
 use crate::instance::{log_raw, Instance, Snapshot, Status};
 use crate::model::{InstantiateContext, Model};

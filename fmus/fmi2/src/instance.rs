@@ -705,7 +705,7 @@ impl<M: Model> Instance<M> {
 }
 
 /// Calls an importer's logger safely; used also before an instance exists.
-pub fn log_raw(
+pub(crate) fn log_raw(
     logger: sys::fmi2CallbackLogger,
     env: sys::fmi2ComponentEnvironment,
     instance_name: &CString,
