@@ -3,33 +3,12 @@
 
 #![allow(clippy::field_reassign_with_default)]
 
+use adcs_core::alloc_count::{allocations_on_this_thread, CountingAllocator};
 use adcs_plant::{Plant, PlantCommand, PlantParams};
 use nalgebra::Vector3;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// Truth: the allocator's own count. Tolerance: exactly zero.
 #[test]
@@ -41,13 +20,13 @@ fn step_and_outputs_do_not_allocate() {
         m_cmd_b_am2: Vector3::new(40.0, -3.0, 2.0),
         rw_torque_cmd_nm: 0.02,
     };
-    let before = ALLOCATIONS.with(|c| c.get());
+    let before = allocations_on_this_thread();
     let mut sink = 0.0;
     for k in 0..10_000 {
         plant.step(if k % 3 == 0 { 0.1 } else { 0.37 }, &cmd);
         sink += plant.outputs().e_kin_j;
     }
-    let after = ALLOCATIONS.with(|c| c.get());
+    let after = allocations_on_this_thread();
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "heap allocations during step()/outputs()");
 }

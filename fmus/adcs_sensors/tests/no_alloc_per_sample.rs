@@ -2,30 +2,13 @@
 //! sees zero allocations on this thread across 10 000 communication steps of 0.1 s
 //! (10 000 magnetometer samples, 5 000 star-tracker updates). Truth: the allocator count.
 
+use adcs_core::alloc_count::{allocations_on_this_thread, CountingAllocator};
 use adcs_sensors::{Catalogue, MagParams, Sensors, StarTrackerParams};
 use nalgebra::Vector3;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::Arc;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn advance_does_not_allocate() {
@@ -35,12 +18,12 @@ fn advance_does_not_allocate() {
     let attitude =
         |i: usize| adcs_core::attitude::dcm_from_rotation_vector(&(Vector3::new(0.3, -0.2, 0.5) * (i as f64 * 1e-3)));
     s.initial_sample(&attitude(0), &b);
-    let before = ALLOCATIONS.with(|c| c.get());
+    let before = allocations_on_this_thread();
     assert!(before > 0, "the counting allocator is not active");
     for i in 0..10_000 {
         s.advance(i as f64 * 0.1, (i + 1) as f64 * 0.1, &attitude(i), &b);
     }
-    let after = ALLOCATIONS.with(|c| c.get());
+    let after = allocations_on_this_thread();
     assert_eq!(after - before, 0, "allocations during 10 000 steps");
     assert_eq!((s.mag().seq, s.stars().seq), (10_001, 5_001));
 }

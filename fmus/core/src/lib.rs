@@ -8,6 +8,8 @@
 //! - Quaternions are scalar-last, `q = [q1, q2, q3, q4]`, with the attitude matrix
 //!   `A(q)` of Markley & Crassidis (eq. 2.125) and `A(q ⊗ p) = A(q) A(p)`.
 
+#[cfg(feature = "alloc-count")]
+pub mod alloc_count;
 pub mod attitude;
 pub mod constants;
 pub mod field;
