@@ -5,7 +5,8 @@
 use adcs_core::quaternion::Quat;
 use adcs_sensors::star_tracker::Selection;
 use adcs_sensors::{Catalogue, MagParams, Sensors, StarTracker, StarTrackerParams};
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
 use nalgebra::{Matrix3, Vector3, Vector4};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
