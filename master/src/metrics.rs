@@ -1,7 +1,9 @@
 //! The mission figures of a run (ICD.md "Mission figures"), computed from the truth the run
 //! recorded, and the requirements and goals of MISSION.md checked against them.
 //!
-//! Definitions (all stated in the report too):
+//! Definitions (all stated in the report too). Times are counted from the run's start (its
+//! first sample, the scenario's `start_time_s`), so that they compare with limits in orbits
+//! whatever the start time:
 //! - `detumble_time_s`: first sample with the true ‖ω‖ ≤ `detumble_rate_rad_s` (0.05 rad/s).
 //! - `handover_time_s`: first sample where the GNC's `mode` is POINTING (2).
 //! - The evaluation window: every sample with t ≥ handover + `settling_time_s`. Without a
@@ -107,6 +109,11 @@ fn norm3(v: &[f64; 3]) -> f64 {
 }
 
 impl Trajectory {
+    /// Time of the first sample, the run's start [s] (0 when empty).
+    pub fn start_s(&self) -> f64 {
+        self.t_s.first().copied().unwrap_or(0.0)
+    }
+
     /// Appends a sample; `target` is the target A_BN.
     pub fn push(&mut self, s: &Sample, target: &Mat3) {
         self.t_s.push(s.t_s);
@@ -158,6 +165,8 @@ pub struct MetricSettings {
 /// The figures of one run (`None`: not reached, or no sample to evaluate).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Figures {
+    /// The run's start (its first sample) [s]; the times below are counted from it.
+    pub start_time_s: f64,
     pub detumble_time_s: Option<f64>,
     pub handover_time_s: Option<f64>,
     pub ape_p9973_deg: Option<f64>,
@@ -190,10 +199,11 @@ pub const APE_REQUIREMENT_DEG: f64 = 5.0;
 /// the indices of the samples in it.
 pub fn evaluation_window(tr: &Trajectory, s: &MetricSettings) -> (Option<f64>, Option<f64>, Vec<usize>) {
     let n = tr.len();
-    let handover_time_s = (0..n).find(|&k| tr.mode[k] == s.pointing_mode).map(|k| tr.t_s[k]);
+    let start = tr.start_s();
+    let handover_time_s = (0..n).find(|&k| tr.mode[k] == s.pointing_mode).map(|k| tr.t_s[k] - start);
     let window_start_s = handover_time_s.map(|t| t + s.settling_time_s);
     let window: Vec<usize> = match window_start_s {
-        Some(t0) => (0..n).filter(|&k| tr.t_s[k] >= t0).collect(),
+        Some(t0) => (0..n).filter(|&k| tr.t_s[k] - start >= t0).collect(),
         None => Vec::new(),
     };
     (handover_time_s, window_start_s, window)
@@ -215,9 +225,11 @@ pub fn window_samples(tr: &Trajectory, window: &[usize]) -> [Vec<f64>; 4] {
 /// Computes the figures (see the module documentation for the definitions).
 pub fn compute(tr: &Trajectory, s: &MetricSettings) -> Figures {
     let n = tr.len();
-    let detumble_time_s = (0..n).find(|&k| tr.omega_norm_rad_s[k] <= s.detumble_rate_rad_s).map(|k| tr.t_s[k]);
+    let start = tr.start_s();
+    let detumble_time_s =
+        (0..n).find(|&k| tr.omega_norm_rad_s[k] <= s.detumble_rate_rad_s).map(|k| tr.t_s[k] - start);
     let (handover_time_s, window_start_s, window) = evaluation_window(tr, s);
-    let end = tr.t_s.last().copied().unwrap_or(0.0);
+    let end = tr.t_s.last().map_or(0.0, |t| t - start);
     let window_note = match (handover_time_s, window_start_s) {
         (None, _) => Some(format!("no handover to POINTING within the run (0 to {end} s)")),
         (Some(_), Some(t0)) if window.is_empty() => {
@@ -234,14 +246,16 @@ pub fn compute(tr: &Trajectory, s: &MetricSettings) -> Figures {
     let ape_settled_time_s = handover_time_s.and_then(|th| {
         let mut first = None;
         for k in (0..n).rev() {
-            if tr.t_s[k] < th || tr.ape_deg[k].is_nan() || tr.ape_deg[k] >= APE_REQUIREMENT_DEG {
+            let t = tr.t_s[k] - start;
+            if t < th || tr.ape_deg[k].is_nan() || tr.ape_deg[k] >= APE_REQUIREMENT_DEG {
                 break;
             }
-            first = Some(tr.t_s[k]);
+            first = Some(t);
         }
         first
     });
     Figures {
+        start_time_s: start,
         ape_settled_time_s,
         detumble_time_s,
         handover_time_s,
@@ -568,6 +582,23 @@ mod tests {
         let goals = goals(&f, &settings());
         // the rate error passes 1e-5, the detumbling 0.9 orbit = 900 s, the handover 1750 s
         assert!(goals.iter().all(|c| c.pass), "{goals:?}");
+    }
+
+    /// Truth: the same run started at t = 86 400 s (a scenario's `start_time_s`) has the same
+    /// figures, its times counted from its start, and passes the same requirements and goals
+    /// (before, a detumbling at 56 s after the start counted as 86 456 s, beyond 3 orbits).
+    #[test]
+    fn figures_count_from_the_start() {
+        let base = synthetic(2000);
+        let shift = 86_400.0;
+        let mut tr = base.clone();
+        tr.t_s.iter_mut().for_each(|t| *t += shift);
+        let (f0, f) = (compute(&base, &settings()), compute(&tr, &settings()));
+        assert_eq!(f.start_time_s, shift);
+        assert_eq!(Figures { start_time_s: 0.0, ..f.clone() }, f0);
+        let pass = |c: &[Check]| c.iter().map(|c| c.pass).collect::<Vec<_>>();
+        assert_eq!(pass(&requirements(&f, &settings())), pass(&requirements(&f0, &settings())));
+        assert_eq!(pass(&goals(&f, &settings())), pass(&goals(&f0, &settings())));
     }
 
     /// Truth: a run without handover fails the pointing requirements with a note, and keeps

@@ -1469,6 +1469,7 @@ mod tests {
     #[test]
     fn check_lists_match_the_metrics() {
         let f = metrics::Figures {
+            start_time_s: 0.0,
             detumble_time_s: None,
             handover_time_s: None,
             ape_p9973_deg: None,

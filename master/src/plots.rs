@@ -276,15 +276,17 @@ pub fn mission_plots(dir: &Path, r: &RunReport) -> Result<Vec<PathBuf>, String> 
     }
     let t = &tr.t_s;
     let tx = Axis::lin(t[0], *t.last().expect("non-empty"));
+    // the figures' times count from the run's start; the axis is the simulation time
+    let at = |x: f64| f.start_time_s + x;
     let mut marks = Vec::new();
-    if let Some(td) = f.detumble_time_s {
+    if let Some(td) = f.detumble_time_s.map(at) {
         marks.push((td, format!("detumbled, t = {td:.0} s"), COLORS[2]));
     }
-    if let Some(th) = f.handover_time_s {
+    if let Some(th) = f.handover_time_s.map(at) {
         marks.push((th, format!("handover, t = {th:.0} s"), COLORS[4]));
     }
     let window: Vec<(f64, String, RGBColor)> =
-        f.window_start_s.map(|w| (w, format!("evaluation from {w:.0} s"), GREY)).into_iter().collect();
+        f.window_start_s.map(at).map(|w| (w, format!("evaluation from {w:.0} s"), GREY)).into_iter().collect();
     let mut files = Vec::new();
 
     // 1. ‖ω‖ with both thresholds, log scale

@@ -228,6 +228,13 @@ pub fn report_md(plan: &SystemPlan, r: &RunReport, plots: &[PathBuf]) -> String 
             table(&mut o, &r.goals, Some(s), ["goal", "limit", "reached", "result"]);
             let _ = writeln!(o, "\n## Further figures\n");
             let _ = writeln!(o, "- Orbital period {} s (from the plant's `orbit_a`)", num(s.orbit_period_s));
+            if f.start_time_s != 0.0 {
+                let _ = writeln!(
+                    o,
+                    "- The run starts at t = {} s; the times below are counted from there",
+                    num(f.start_time_s)
+                );
+            }
             let _ = writeln!(
                 o,
                 "- Detumbling (true ‖ω‖ ≤ {} rad/s): {}",

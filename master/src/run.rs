@@ -45,7 +45,8 @@ pub struct RunFailure {
 pub struct RunReport {
     pub completed: bool,
     pub failure: Option<RunFailure>,
-    /// The time the units reached [s].
+    /// The time simulated, from the start time to the time the units reached [s] (the figures'
+    /// times count from the start as well).
     pub sim_time_s: f64,
     /// Wall time from instantiation to the end of the last step [s].
     pub wall_time_s: f64,
@@ -411,7 +412,7 @@ pub fn run(plan: &SystemPlan, opts: &RunOptions) -> Result<RunReport, crate::Err
     let mut report = RunReport {
         completed,
         failure,
-        sim_time_s: scheduler.time_s(),
+        sim_time_s: scheduler.time_s() - scheduler.schedule().start_s,
         wall_time_s,
         trajectory,
         figures,
