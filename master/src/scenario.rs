@@ -3,6 +3,7 @@
 //! `--set comp.var=value` overrides of the command line.
 //!
 //! ```toml
+//! # start_time_s = 0.0             # default: the SSD's DefaultExperiment startTime, else 0
 //! stop_time_s = 17030.0            # default: the SSD's DefaultExperiment stopTime
 //! seed = 1                         # written to every component's Integer parameter `seed`
 //! record = ["plant.omega_BN_B", "gnc.mode"]   # an array variable records all its elements
@@ -84,8 +85,9 @@ impl Default for MetricsConfig {
 pub struct Scenario {
     #[serde(default)]
     pub description: Option<String>,
+    /// Every unit's startTime [s]; default: the SSD's DefaultExperiment startTime, else 0.
     #[serde(default)]
-    pub start_time_s: f64,
+    pub start_time_s: Option<f64>,
     #[serde(default)]
     pub stop_time_s: Option<f64>,
     #[serde(default)]

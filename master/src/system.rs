@@ -536,7 +536,10 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         })?;
         periods.push(k);
     }
-    let start_s = scenario.start_time_s;
+    let start_s = scenario.start_time_s.or(ssd.start_time_s).unwrap_or(0.0);
+    if !start_s.is_finite() {
+        return cfg(format!("start time {start_s} s; allowed: a finite time"));
+    }
     let stop_s = opts.stop_time_s.or(scenario.stop_time_s).or(ssd.stop_time_s).ok_or_else(|| {
         ConfigError(
             "no stop time: set stop_time_s in the scenario, --stop, or a DefaultExperiment stopTime in the SSD".into(),
@@ -637,6 +640,7 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         })
         .collect();
     let mut scenario = scenario.clone();
+    scenario.start_time_s = Some(start_s);
     scenario.stop_time_s = Some(stop_s);
     if let Some(s) = opts.seed {
         scenario.seed = Some(s);

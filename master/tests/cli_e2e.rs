@@ -129,24 +129,53 @@ fn eccentricity_of_the_seed_is_refused_by_the_plant() {
     assert!(err.contains("[plant] error:") && err.contains("orbit_e"), "{err}");
 }
 
+/// A .ssp archive in `d` with the SSD `ssd` (the default system's, FMU paths under
+/// `resources/`) and our packaged FMUs.
+fn user_ssp(d: &std::path::Path, fmus: &std::path::Path, ssd: &str) -> std::path::PathBuf {
+    let ssd = ssd.replace("../../target/fmu/", "resources/");
+    let mut entries: Vec<(String, Vec<u8>)> = vec![("SystemStructure.ssd".into(), ssd.into_bytes())];
+    for u in UNITS {
+        entries.push((format!("resources/{u}.fmu"), std::fs::read(fmus.join(format!("{u}.fmu"))).unwrap()));
+    }
+    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let ssp = d.join("mine.ssp");
+    zip(&ssp, &refs);
+    ssp
+}
+
 /// A user's own .ssp archive carrying the FMUs (here: ours) runs like the default system.
 #[test]
 fn a_user_ssp_archive() {
     let dir = require_fmus();
     let d = tempfile::tempdir().unwrap();
-    let ssd = default_ssd().replace("../../target/fmu/", "resources/");
-    let mut entries: Vec<(String, Vec<u8>)> = vec![("SystemStructure.ssd".into(), ssd.into_bytes())];
-    for u in UNITS {
-        entries.push((format!("resources/{u}.fmu"), std::fs::read(dir.join(format!("{u}.fmu"))).unwrap()));
-    }
-    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-    let ssp = d.path().join("mine.ssp");
-    zip(&ssp, &refs);
+    let ssp = user_ssp(d.path(), &dir, &default_ssd());
     let out = d.path().join("out");
     let o = run(&["run", ssp.to_str().unwrap(), "--stop", "20", "-q", "--no-plots", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{:?}", text(&o));
     let (_, rows) = read_csv(&out.join("results.csv"));
     assert_eq!(rows.len(), 21);
+}
+
+/// The SSD's DefaultExperiment startTime is the units' startTime (it was ignored, and the run
+/// started at 0): the samples start at 1000 s, the figures count from there (sim_time_s = 200 s
+/// for a stop at 1200 s), and the report says where the run started.
+#[test]
+fn the_ssd_start_time_is_used() {
+    let dir = require_fmus();
+    let d = tempfile::tempdir().unwrap();
+    let ssd = default_ssd();
+    assert!(ssd.contains(r#"startTime="0""#));
+    let ssp = user_ssp(d.path(), &dir, &ssd.replace(r#"startTime="0""#, r#"startTime="1000""#));
+    let out = d.path().join("out");
+    let o = run(&["run", ssp.to_str().unwrap(), "--stop", "1200", "-q", "--no-plots", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let (h, rows) = read_csv(&out.join("results.csv"));
+    assert_eq!(h[0], "time");
+    assert_eq!((rows[0][0], rows.last().unwrap()[0], rows.len()), (1000.0, 1200.0, 201));
+    let m: Value = serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(m["sim_time_s"], 200.0);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("The run starts at t = 1000 s"), "{report}");
 }
 
 /// `adcs analyze` writes the Bode and Nyquist plots and the margins of every axis.
