@@ -270,7 +270,6 @@ impl Gnc {
     pub fn initialize(&mut self, t_start_s: f64, meas: &Measurements) -> &GncOutputs {
         self.t_s = t_start_s;
         self.detumble_start_s = t_start_s;
-        self.dump_start_s = t_start_s;
         let mut m = *meas;
         m.mag_new = true;
         m.st_new = true;
