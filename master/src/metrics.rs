@@ -226,8 +226,7 @@ pub fn window_samples(tr: &Trajectory, window: &[usize]) -> [Vec<f64>; 4] {
 pub fn compute(tr: &Trajectory, s: &MetricSettings) -> Figures {
     let n = tr.len();
     let start = tr.start_s();
-    let detumble_time_s =
-        (0..n).find(|&k| tr.omega_norm_rad_s[k] <= s.detumble_rate_rad_s).map(|k| tr.t_s[k] - start);
+    let detumble_time_s = (0..n).find(|&k| tr.omega_norm_rad_s[k] <= s.detumble_rate_rad_s).map(|k| tr.t_s[k] - start);
     let (handover_time_s, window_start_s, window) = evaluation_window(tr, s);
     let end = tr.t_s.last().map_or(0.0, |t| t - start);
     let window_note = match (handover_time_s, window_start_s) {

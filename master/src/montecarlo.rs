@@ -1261,7 +1261,10 @@ fn report_md(s: &Summary, l: &Loaded, dirs: &[PathBuf], plots: &[PathBuf]) -> St
     let mut ss: Vec<f64> = [3000.0, 4000.0, 5000.0, 5500.0, 6000.0, 6500.0, 7000.0, c.settling_time_s].to_vec();
     ss.sort_by(f64::total_cmp);
     ss.dedup();
-    let _ = writeln!(o, "| settling time | runs without window | runs still acquiring | window time before the APE settles |");
+    let _ = writeln!(
+        o,
+        "| settling time | runs without window | runs still acquiring | window time before the APE settles |"
+    );
     let _ = writeln!(o, "| --- | --- | --- | --- |");
     for row in settling_rows(&l.records, &ss) {
         let mark = if row.settling_s == c.settling_time_s { " (this campaign)" } else { "" };
@@ -1271,7 +1274,11 @@ fn report_md(s: &Summary, l: &Loaded, dirs: &[PathBuf], plots: &[PathBuf]) -> St
             num(row.settling_s),
             row.runs_without_window,
             row.runs_still_acquiring,
-            if row.unsettled_share.is_finite() { format!("{:.3} %", 100.0 * row.unsettled_share) } else { "—".into() }
+            if row.unsettled_share.is_finite() {
+                format!("{:.3} %", 100.0 * row.unsettled_share)
+            } else {
+                "—".into()
+            }
         );
     }
 
@@ -1408,7 +1415,8 @@ mod tests {
             requirements: vec![],
             goals: vec![],
         };
-        let recs = [run(0, "ok", Some(1000.0), Some(4000.0)), run(1, "ok", Some(5000.0), None), run(2, "failed", None, None)];
+        let recs =
+            [run(0, "ok", Some(1000.0), Some(4000.0)), run(1, "ok", Some(5000.0), None), run(2, "failed", None, None)];
         let rows = settling_rows(&recs, &[2000.0, 5000.0]);
         assert_eq!((rows[0].runs_without_window, rows[0].runs_still_acquiring), (1, 2));
         assert!((rows[0].unsettled_share - 0.4).abs() < 1e-15);

@@ -403,7 +403,13 @@ mod tests {
     /// products above 2⁵³ (rounded) and beyond u64 (the u128 path).
     #[test]
     fn tick_products_round_like_u128() {
-        let cases = [(0u64, 100_000_000u64), (170_300, 100_000_000), (1 << 40, 1_000_000_007), (u64::MAX / 3, 7), (u64::MAX, 3)];
+        let cases = [
+            (0u64, 100_000_000u64),
+            (170_300, 100_000_000),
+            (1 << 40, 1_000_000_007),
+            (u64::MAX / 3, 7),
+            (u64::MAX, 3),
+        ];
         for (m, ns) in cases.into_iter().chain((0..2000).map(|k| (k * 9_007_199 + 12_345, 100_000_000_003 + k))) {
             assert_eq!(ticks_ns_f64(m, ns).to_bits(), ((m as u128 * ns as u128) as f64).to_bits(), "{m} × {ns}");
         }

@@ -46,11 +46,7 @@ impl DerivativeFilter {
         let e = (-r).exp();
         let one_minus_e = -(-r).exp_m1();
         // c = 1 − (1 − e)/r, by its series when r is small (cancellation)
-        let c = if r < 1e-4 {
-            r / 2.0 - r * r / 6.0 + r * r * r / 24.0
-        } else {
-            1.0 - one_minus_e / r
-        };
+        let c = if r < 1e-4 { r / 2.0 - r * r / 6.0 + r * r * r / 24.0 } else { 1.0 - one_minus_e / r };
         self.x = e * self.x + one_minus_e * self.u_last + c * (u - self.u_last);
         self.u_last = *u;
         self.y = (u - self.x) / tau;
@@ -65,12 +61,7 @@ impl DerivativeFilter {
 /// when scaled. Over 200 runs of the default campaign the handover came 14 % sooner on average
 /// (4418 against 5158 s), on the default mission 0.717 against 0.856 orbit to ‖ω‖ ≤ 0.05 rad/s.
 /// Returns zero for a zero or non-finite field or derivative.
-pub fn bdot_dipole(
-    k_nms: f64,
-    b_b_t: &Vector3<f64>,
-    bhat_dot: &Vector3<f64>,
-    mtq_max_am2: f64,
-) -> Vector3<f64> {
+pub fn bdot_dipole(k_nms: f64, b_b_t: &Vector3<f64>, bhat_dot: &Vector3<f64>, mtq_max_am2: f64) -> Vector3<f64> {
     let nb = b_b_t.norm();
     if !(nb > 0.0 && nb.is_finite() && bhat_dot.iter().all(|x| x.is_finite())) {
         return Vector3::zeros();
@@ -120,13 +111,7 @@ pub fn saturate_keep_direction(m: &Vector3<f64>, limit: f64) -> Vector3<f64> {
 /// adds −k_w ω_z² ≤ 0 to the B-dot's dissipation: the momentum moves into the wheel. The command
 /// is clamped to ±`torque_max` and set to zero where it would drive |h_rw| beyond `h_cap`
 /// (the detumbling momentum budget). Zero for a non-finite input.
-pub fn wheel_assist_torque(
-    k_w_nms: f64,
-    omega_z_rad_s: f64,
-    h_rw_nms: f64,
-    torque_max_nm: f64,
-    h_cap_nms: f64,
-) -> f64 {
+pub fn wheel_assist_torque(k_w_nms: f64, omega_z_rad_s: f64, h_rw_nms: f64, torque_max_nm: f64, h_cap_nms: f64) -> f64 {
     let c = (k_w_nms * omega_z_rad_s).clamp(-torque_max_nm, torque_max_nm);
     if !(c.is_finite() && h_rw_nms.is_finite())
         || (h_rw_nms >= h_cap_nms && c > 0.0)
@@ -154,24 +139,14 @@ pub fn orbit_period_s(a_m: f64) -> f64 {
 pub fn xi_m_rad(orbit_i_rad: f64, field: &DipoleField) -> f64 {
     let m = field.m_hat_n(0.0);
     let tilt = m.z.abs().min(1.0).acos();
-    let i_eff = if orbit_i_rad > std::f64::consts::FRAC_PI_2 {
-        std::f64::consts::PI - orbit_i_rad
-    } else {
-        orbit_i_rad
-    };
+    let i_eff =
+        if orbit_i_rad > std::f64::consts::FRAC_PI_2 { std::f64::consts::PI - orbit_i_rad } else { orbit_i_rad };
     (i_eff - tilt).abs()
 }
 
 /// The sizing formula k = (4π/T_orb)(1 + sin ξ_m) J_min [N m s] (M&C §7.5.1).
-pub fn bdot_gain_sizing(
-    orbit_a_m: f64,
-    orbit_i_rad: f64,
-    field: &DipoleField,
-    j_min_kg_m2: f64,
-) -> f64 {
-    4.0 * std::f64::consts::PI / orbit_period_s(orbit_a_m)
-        * (1.0 + xi_m_rad(orbit_i_rad, field).sin())
-        * j_min_kg_m2
+pub fn bdot_gain_sizing(orbit_a_m: f64, orbit_i_rad: f64, field: &DipoleField, j_min_kg_m2: f64) -> f64 {
+    4.0 * std::f64::consts::PI / orbit_period_s(orbit_a_m) * (1.0 + xi_m_rad(orbit_i_rad, field).sin()) * j_min_kg_m2
 }
 
 #[cfg(test)]
@@ -197,10 +172,7 @@ mod tests {
                 y = f.update(&(slope * t), dt, 0.5);
             }
             let expect = slope * (1.0 - (-t / 0.5f64).exp());
-            assert!(
-                (y - expect).norm() < 1e-9 * slope.norm(),
-                "dt {dt}: {y:?} vs {expect:?}"
-            );
+            assert!((y - expect).norm() < 1e-9 * slope.norm(), "dt {dt}: {y:?} vs {expect:?}");
         }
     }
 
@@ -268,10 +240,7 @@ mod tests {
             }
         }
         assert_eq!(m.x, -30.0);
-        assert_eq!(
-            bdot_dipole(1.0, &b, &Vector3::new(f64::NAN, 0.0, 1.0), 30.0),
-            Vector3::zeros()
-        );
+        assert_eq!(bdot_dipole(1.0, &b, &Vector3::new(f64::NAN, 0.0, 1.0), 30.0), Vector3::zeros());
     }
 
     /// Truth: saturation scales the vector (direction kept to 1e-12, largest axis = limit).
@@ -281,14 +250,8 @@ mod tests {
         let s = saturate_keep_direction(&m, 30.0);
         assert!((s.normalize() - m.normalize()).norm() < 1e-12);
         assert!((s.amax() - 30.0).abs() < 1e-12);
-        assert_eq!(
-            saturate_keep_direction(&Vector3::new(1.0, 2.0, 3.0), 30.0),
-            Vector3::new(1.0, 2.0, 3.0)
-        );
-        assert_eq!(
-            bdot_dipole(1.0, &Vector3::zeros(), &Vector3::x(), 30.0),
-            Vector3::zeros()
-        );
+        assert_eq!(saturate_keep_direction(&Vector3::new(1.0, 2.0, 3.0), 30.0), Vector3::new(1.0, 2.0, 3.0));
+        assert_eq!(bdot_dipole(1.0, &Vector3::zeros(), &Vector3::x(), 30.0), Vector3::zeros());
     }
 
     /// Truth: V̇ = ωᵀτ_ext − ḣω_z — the wheel assist never adds energy (ḣ ω_z ≥ 0), equals
@@ -333,9 +296,6 @@ mod tests {
         let k = bdot_gain_sizing(6878e3, 40f64.to_radians(), &field, 62.45);
         let expect = 4.0 * std::f64::consts::PI / 5676.8 * (1.0 + xi.sin()) * 62.45;
         assert!((k - expect).abs() < 1e-3 * expect, "{k}");
-        eprintln!(
-            "B-dot sizing gain for the default scenario: k = {k:.4} N m s, ξ_m = {:.2}°",
-            xi.to_degrees()
-        );
+        eprintln!("B-dot sizing gain for the default scenario: k = {k:.4} N m s, ξ_m = {:.2}°", xi.to_degrees());
     }
 }

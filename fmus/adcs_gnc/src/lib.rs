@@ -185,13 +185,10 @@ impl Gnc {
     /// Validates the parameters and builds the GNC at rest (DETUMBLE, MEKF not initialised).
     pub fn new(params: GncParams) -> Result<Gnc, ParamError> {
         params.validate()?;
-        let inertia_inv = params
-            .inertia_b_kg_m2
-            .try_inverse()
-            .ok_or_else(|| ParamError {
-                variable: "J".into(),
-                message: "is singular; allowed: symmetric positive definite".into(),
-            })?;
+        let inertia_inv = params.inertia_b_kg_m2.try_inverse().ok_or_else(|| ParamError {
+            variable: "J".into(),
+            message: "is singular; allowed: symmetric positive definite".into(),
+        })?;
         let field = params.onboard_field().ok_or_else(|| ParamError {
             variable: "field_g10".into(),
             message: "all coefficients zero; allowed: a non-zero dipole".into(),
@@ -283,20 +280,15 @@ impl Gnc {
     pub fn step(&mut self, t_from_s: f64, h_s: f64, meas: &Measurements) -> &GncOutputs {
         if !(h_s > 0.0 && h_s.is_finite() && t_from_s.is_finite()) {
             if !self.warnings.bad_step {
-                self.warning_events.push(format!(
-                    "step refused: t = {t_from_s:e} s, h = {h_s:e} s; allowed: finite t, h > 0"
-                ));
+                self.warning_events
+                    .push(format!("step refused: t = {t_from_s:e} s, h = {h_s:e} s; allowed: finite t, h > 0"));
                 self.warnings.bad_step = true;
             }
             return &self.outputs;
         }
         self.warnings.bad_step = false;
         if self.mekf.initialised {
-            let r = if self.params.mekf_gravity_gradient && self.r_n_valid {
-                Some(self.r_n_m)
-            } else {
-                None
-            };
+            let r = if self.params.mekf_gravity_gradient && self.r_n_valid { Some(self.r_n_m) } else { None };
             let inp = DynamicsInput {
                 inertia: &self.params.inertia_b_kg_m2,
                 inertia_inv: &self.inertia_inv,
@@ -307,12 +299,7 @@ impl Gnc {
                 h_rw0_nms: self.h_rw_nms,
                 r_n_m: r,
             };
-            self.mekf.propagate(
-                &inp,
-                h_s,
-                self.params.mekf_q_att_rad2_s,
-                self.params.mekf_q_rate_rad2_s3,
-            );
+            self.mekf.propagate(&inp, h_s, self.params.mekf_q_att_rad2_s, self.params.mekf_q_rate_rad2_s3);
         }
         let t = t_from_s + h_s;
         self.t_s = t;
@@ -339,12 +326,7 @@ impl Gnc {
         self.bdot_gain_nms
     }
 
-    fn warn(
-        &mut self,
-        flag: fn(&mut Warnings) -> &mut bool,
-        bad: bool,
-        msg: impl FnOnce() -> String,
-    ) {
+    fn warn(&mut self, flag: fn(&mut Warnings) -> &mut bool, bad: bool, msg: impl FnOnce() -> String) {
         let f = flag(&mut self.warnings);
         if bad && !*f {
             *f = true;
@@ -364,25 +346,24 @@ impl Gnc {
         self.warn(
             |w| &mut w.bad_h_rw,
             !h_ok,
-            || {
-                format!(
-                    "t = {t:.3} s: h_rw = {} N m s is not finite; last value kept",
-                    meas.h_rw_nms
-                )
-            },
+            || format!("t = {t:.3} s: h_rw = {} N m s is not finite; last value kept", meas.h_rw_nms),
         );
         let r_ok = finite3(&meas.r_n_m) && meas.r_n_m.norm() > 1e6;
         if r_ok {
             self.r_n_m = meas.r_n_m;
         }
         self.r_n_valid = r_ok;
-        self.warn(|w| &mut w.bad_r_n, !r_ok, || {
-            format!(
-                "t = {t:.3} s: r_N = [{:e}, {:e}, {:e}] m is not a valid position (finite, |r| > 1000 km); \
+        self.warn(
+            |w| &mut w.bad_r_n,
+            !r_ok,
+            || {
+                format!(
+                    "t = {t:.3} s: r_N = [{:e}, {:e}, {:e}] m is not a valid position (finite, |r| > 1000 km); \
                  no magnetometer update and no gravity-gradient model until it is",
-                meas.r_n_m.x, meas.r_n_m.y, meas.r_n_m.z
-            )
-        });
+                    meas.r_n_m.x, meas.r_n_m.y, meas.r_n_m.z
+                )
+            },
+        );
 
         if meas.st_new {
             self.process_stars(t, meas);
@@ -401,11 +382,7 @@ impl Gnc {
         };
         let mi = ModeInputs {
             mekf_initialised: self.mekf.initialised,
-            rate_est_rad_s: if self.mekf.initialised {
-                self.mekf.omega_bn_b.norm()
-            } else {
-                f64::INFINITY
-            },
+            rate_est_rad_s: if self.mekf.initialised { self.mekf.omega_bn_b.norm() } else { f64::INFINITY },
             att_3sigma_rad: self.mekf.att_3sigma_rad(),
             rate_3sigma_rad_s: self.mekf.rate_3sigma_rad_s(),
         };
@@ -485,12 +462,25 @@ impl Gnc {
                 bad += 1;
             }
         }
-        self.warn(|w| &mut w.bad_star, bad > 0, || {
-            format!("t = {t:.3} s: {bad} star vector(s) not finite or not unit length (tolerance {UNIT_TOL}); skipped")
-        });
-        self.warn(|w| &mut w.few_stars, n < 2, || {
-            format!("t = {t:.3} s: {n} valid star(s) (st_n = {}); the q-method needs 2 non-parallel: qm_valid = false", meas.st_n)
-        });
+        self.warn(
+            |w| &mut w.bad_star,
+            bad > 0,
+            || {
+                format!(
+                    "t = {t:.3} s: {bad} star vector(s) not finite or not unit length (tolerance {UNIT_TOL}); skipped"
+                )
+            },
+        );
+        self.warn(
+            |w| &mut w.few_stars,
+            n < 2,
+            || {
+                format!(
+                    "t = {t:.3} s: {n} valid star(s) (st_n = {}); the q-method needs 2 non-parallel: qm_valid = false",
+                    meas.st_n
+                )
+            },
+        );
         let w2 = 1.0 / (self.params.st_sigma_rad * self.params.st_sigma_rad);
         let sol = qmethod::solve(&s[..n], &v[..n], &[w2; 4][..n]);
         self.outputs.qm_valid = sol.is_some();
@@ -498,9 +488,7 @@ impl Gnc {
             self.outputs.a_bn_qm = sol.a_bn;
             if !self.mekf.initialised {
                 self.init_mekf(sol.q_bn);
-                self.events.push(format!(
-                    "t = {t:.3} s: MEKF initialised from the q-method ({n} stars), rate 0"
-                ));
+                self.events.push(format!("t = {t:.3} s: MEKF initialised from the q-method ({n} stars), rate 0"));
                 return;
             }
             let disagreement = principal_angle(&sol.a_bn, &self.mekf.a_bn());
@@ -523,19 +511,13 @@ impl Gnc {
         }
         if self.mekf.initialised {
             for k in 0..n {
-                self.mekf
-                    .update_vector(&s[k], &v[k], self.params.st_sigma_rad);
+                self.mekf.update_vector(&s[k], &v[k], self.params.st_sigma_rad);
             }
         }
     }
 
     fn init_mekf(&mut self, q: Quat) {
-        self.mekf.initialise(
-            q,
-            Vector3::zeros(),
-            self.params.mekf_p0_att_rad,
-            self.params.mekf_p0_rate_rad_s,
-        );
+        self.mekf.initialise(q, Vector3::zeros(), self.params.mekf_p0_att_rad, self.params.mekf_p0_rate_rad_s);
     }
 
     fn process_mag(&mut self, t: f64, meas: &Measurements) {
@@ -572,11 +554,7 @@ impl Gnc {
     }
 
     fn command(&mut self, t: f64) {
-        let field = if self.mag_ok && t - self.mag_t_last_s <= MAG_MAX_AGE_S {
-            Some(self.mag_b_last_t)
-        } else {
-            None
-        };
+        let field = if self.mag_ok && t - self.mag_t_last_s <= MAG_MAX_AGE_S { Some(self.mag_b_last_t) } else { None };
         let lim = ActuatorLimits {
             mtq_max_am2: self.params.mtq_max_am2,
             rw_torque_max_nm: self.params.rw_torque_max_nm,
@@ -587,8 +565,8 @@ impl Gnc {
             Mode::Detumble => {
                 // wheel assist and the rate form of the B-dot: only on a converged rate
                 // estimate (measurements only)
-                let converged = self.mekf.initialised
-                    && self.mekf.rate_3sigma_rad_s() < self.params.mekf_converged_rate_rad_s;
+                let converged =
+                    self.mekf.initialised && self.mekf.rate_3sigma_rad_s() < self.params.mekf_converged_rate_rad_s;
                 let m = match field {
                     Some(b) => {
                         let bhat_dot = if converged && self.params.bdot_rate_estimate {
@@ -646,11 +624,7 @@ impl Gnc {
                     &lim,
                 );
                 // the demand the actuators meet: the magnetic torque, and −k_z ω_z about Z
-                tau_demand = Vector3::new(
-                    a.tau_mtq_b_nm.x,
-                    a.tau_mtq_b_nm.y,
-                    -p.kd.z * self.mekf.omega_bn_b.z,
-                );
+                tau_demand = Vector3::new(a.tau_mtq_b_nm.x, a.tau_mtq_b_nm.y, -p.kd.z * self.mekf.omega_bn_b.z);
                 (a.m_cmd_b_am2, a.rw_torque_cmd_nm)
             }
             Mode::Pointing => {
@@ -660,7 +634,8 @@ impl Gnc {
                     let theta = pointing::attitude_error(&a_est, &p.a_target_bn);
                     // slew with hysteresis: from above slew_angle until below SLEW_EXIT_FRACTION of it
                     let err = theta.norm();
-                    let slewing = if self.slewing { err > SLEW_EXIT_FRACTION * p.slew_angle_rad } else { err > p.slew_angle_rad };
+                    let slewing =
+                        if self.slewing { err > SLEW_EXIT_FRACTION * p.slew_angle_rad } else { err > p.slew_angle_rad };
                     if slewing != self.slewing {
                         self.events.push(if slewing {
                             format!("t = {t:.3} s: POINTING: slew starts, attitude error {:.3} deg > slew_angle {:.3} deg", err.to_degrees(), p.slew_angle_rad.to_degrees())
@@ -699,11 +674,7 @@ impl Gnc {
                         &p.slew_accel_rad_s2,
                     );
                     if p.ff_gravity_gradient && self.r_n_valid {
-                        tau -= pointing::gravity_gradient_torque(
-                            &a_est,
-                            &self.r_n_m,
-                            &p.inertia_b_kg_m2,
-                        );
+                        tau -= pointing::gravity_gradient_torque(&a_est, &self.r_n_m, &p.inertia_b_kg_m2);
                     }
                     if p.ff_gyroscopic {
                         let w = &self.mekf.omega_bn_b;
@@ -712,14 +683,7 @@ impl Gnc {
                     tau_demand = tau;
                     // unloading of what the wheel need not keep (see `momentum_to_dump`)
                     let tau_u = p.unload_gain_1_s * excess;
-                    let a = pointing::allocate(
-                        &tau,
-                        tau_u,
-                        mu,
-                        field.as_ref(),
-                        self.h_rw_nms,
-                        &lim,
-                    );
+                    let a = pointing::allocate(&tau, tau_u, mu, field.as_ref(), self.h_rw_nms, &lim);
                     (a.m_cmd_b_am2, a.rw_torque_cmd_nm)
                 } else {
                     (Vector3::zeros(), 0.0)

@@ -45,11 +45,7 @@ impl Axis {
     fn l(&self, w: f64) -> Complex64 {
         let jw = Complex64::new(0.0, w);
         let c = self.kp + self.kd * jw;
-        let zoh = if self.ts > 0.0 {
-            (1.0 - (-jw * self.ts).exp()) / (jw * self.ts)
-        } else {
-            Complex64::new(1.0, 0.0)
-        };
+        let zoh = if self.ts > 0.0 { (1.0 - (-jw * self.ts).exp()) / (jw * self.ts) } else { Complex64::new(1.0, 0.0) };
         let delay = (-jw * self.delay).exp();
         c * zoh * delay / (self.j * jw * jw)
     }
@@ -85,23 +81,13 @@ pub fn loop_analysis(
     delay_s: f64,
     omegas_rad_s: &[f64],
 ) -> LoopAnalysis {
-    let ax = Axis {
-        j: inertia_axis_kg_m2,
-        kp,
-        kd,
-        ts: sample_time_s.max(0.0),
-        delay: delay_s.max(0.0),
-    };
+    let ax = Axis { j: inertia_axis_kg_m2, kp, kd, ts: sample_time_s.max(0.0), delay: delay_s.max(0.0) };
     let l: Vec<Complex64> = omegas_rad_s.iter().map(|&w| ax.l(w)).collect();
     let s: Vec<Complex64> = l.iter().map(|l| 1.0 / (1.0 + l)).collect();
     let t: Vec<Complex64> = l.iter().map(|l| l / (1.0 + l)).collect();
 
     // upper end of the search: the first ZOH notch, or far above the crossover
-    let w_top = if ax.ts > 0.0 {
-        2.0 * std::f64::consts::PI / ax.ts
-    } else {
-        1e6 * (kd / ax.j + (kp / ax.j).sqrt())
-    };
+    let w_top = if ax.ts > 0.0 { 2.0 * std::f64::consts::PI / ax.ts } else { 1e6 * (kd / ax.j + (kp / ax.j).sqrt()) };
     let w_bot = 1e-9 * (kp / kd).min((kp / ax.j).sqrt());
     // gain crossover: |L| decreases monotonically below the first notch
     let crossover = bisect(w_bot, w_top * (1.0 - 1e-9), |w| ax.l(w).norm().ln());
@@ -109,9 +95,7 @@ pub fn loop_analysis(
     // phase crossover
     let lag = 0.5 * ax.ts + ax.delay;
     let (phase_crossover, gain_margin_db) = if lag > 0.0 && kd / kp > lag {
-        let w180 = bisect(1e-6 * kp / kd, std::f64::consts::PI / (2.0 * lag), |w| {
-            (kd * w).atan2(kp) - w * lag
-        });
+        let w180 = bisect(1e-6 * kp / kd, std::f64::consts::PI / (2.0 * lag), |w| (kd * w).atan2(kp) - w * lag);
         (w180, -20.0 * ax.l(w180).norm().log10())
     } else {
         (f64::NAN, f64::INFINITY)
@@ -184,10 +168,7 @@ mod tests {
                 la.crossover_rad_s,
                 la.bandwidth_rad_s
             );
-            assert!(
-                la.gain_margin_db > 6.0 && la.phase_margin_deg > 30.0,
-                "axis {i}: {la:?}"
-            );
+            assert!(la.gain_margin_db > 6.0 && la.phase_margin_deg > 30.0, "axis {i}: {la:?}");
             assert!(la.bandwidth_rad_s > la.crossover_rad_s * 0.5);
             // phase at the crossover from the complex value agrees with the unwrapped phase
             let l = loop_analysis(j, p.kp[i], p.kd[i], 0.1, 0.1, &[la.crossover_rad_s]).l[0];

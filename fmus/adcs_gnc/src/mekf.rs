@@ -100,12 +100,7 @@ pub struct Mekf {
 
 impl Default for Mekf {
     fn default() -> Self {
-        Mekf {
-            q_bn: Quat::identity(),
-            omega_bn_b: Vector3::zeros(),
-            p: Matrix6::identity(),
-            initialised: false,
-        }
+        Mekf { q_bn: Quat::identity(), omega_bn_b: Vector3::zeros(), p: Matrix6::identity(), initialised: false }
     }
 }
 
@@ -229,13 +224,7 @@ fn tangent_pair(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
 
 impl Mekf {
     /// Starts the filter at `q_bn`, `omega` with P₀ = diag(σ_α² I, σ_ω² I).
-    pub fn initialise(
-        &mut self,
-        q_bn: Quat,
-        omega: Vector3<f64>,
-        p0_att_rad: f64,
-        p0_rate_rad_s: f64,
-    ) {
+    pub fn initialise(&mut self, q_bn: Quat, omega: Vector3<f64>, p0_att_rad: f64, p0_rate_rad_s: f64) {
         self.q_bn = q_bn.normalized();
         self.omega_bn_b = omega;
         let mut p = Matrix6::zeros();
@@ -253,16 +242,12 @@ impl Mekf {
 
     /// 3√(tr P_αα) [rad].
     pub fn att_3sigma_rad(&self) -> f64 {
-        3.0 * (self.p[(0, 0)] + self.p[(1, 1)] + self.p[(2, 2)])
-            .max(0.0)
-            .sqrt()
+        3.0 * (self.p[(0, 0)] + self.p[(1, 1)] + self.p[(2, 2)]).max(0.0).sqrt()
     }
 
     /// 3√(tr P_ωω) [rad/s].
     pub fn rate_3sigma_rad_s(&self) -> f64 {
-        3.0 * (self.p[(3, 3)] + self.p[(4, 4)] + self.p[(5, 5)])
-            .max(0.0)
-            .sqrt()
+        3.0 * (self.p[(3, 3)] + self.p[(4, 4)] + self.p[(5, 5)]).max(0.0).sqrt()
     }
 
     #[inline]
@@ -285,14 +270,7 @@ impl Mekf {
 
     /// Φ = I + FΔ + (FΔ)²/2 for F = [[A, I], [C, D]] (module documentation: A = −[ω×],
     /// C = F_ωα, D = F_ωω), from F² = [[A² + C, A + D], [CA + DC, C + D²]].
-    fn phi(
-        inp: &DynamicsInput,
-        gg: &Option<GravityGradient>,
-        q: &Quat,
-        w: &Vector3<f64>,
-        h_rw: f64,
-        dt: f64,
-    ) -> M6 {
+    fn phi(inp: &DynamicsInput, gg: &Option<GravityGradient>, q: &Quat, w: &Vector3<f64>, h_rw: f64, dt: f64) -> M6 {
         let j = inp.inertia;
         let a = m3(&-skew(w));
         let h_tot = j * w + h_rw * Vector3::z();
@@ -383,12 +361,7 @@ impl Mekf {
     ///
     /// Computed in the plane orthogonal to ŝ (module documentation): the K, the Joseph-form P
     /// and the δx of the 3-D model, to rounding, with yᵀS⁻¹y = y₂ᵀS₂⁻¹y₂ + (ŝ·y)²/(‖ŝ‖²σ²).
-    pub fn update_vector(
-        &mut self,
-        s_b: &Vector3<f64>,
-        v_n: &Vector3<f64>,
-        sigma: f64,
-    ) -> Option<f64> {
+    pub fn update_vector(&mut self, s_b: &Vector3<f64>, v_n: &Vector3<f64>, sigma: f64) -> Option<f64> {
         if !self.initialised {
             return None;
         }
@@ -427,7 +400,9 @@ impl Mekf {
         let s00 = h[0].x * uu[0][0] + h[0].y * uu[1][0] + h[0].z * uu[2][0] + rk[0];
         let s11 = h[1].x * uu[0][1] + h[1].y * uu[1][1] + h[1].z * uu[2][1] + rk[1];
         let s01 = 0.5
-            * (h[0].x * uu[0][1] + h[0].y * uu[1][1] + h[0].z * uu[2][1]
+            * (h[0].x * uu[0][1]
+                + h[0].y * uu[1][1]
+                + h[0].z * uu[2][1]
                 + h[1].x * uu[0][0]
                 + h[1].y * uu[1][0]
                 + h[1].z * uu[2][0]);
@@ -523,8 +498,7 @@ mod tests {
             f.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-skew(w)));
             f.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
             let h_tot = j * w + h_rw * Vector3::z();
-            f.fixed_view_mut::<3, 3>(3, 3)
-                .copy_from(&(inp.inertia_inv * (skew(&h_tot) - skew(w) * j)));
+            f.fixed_view_mut::<3, 3>(3, 3).copy_from(&(inp.inertia_inv * (skew(&h_tot) - skew(w) * j)));
             if let Some(r_n) = inp.r_n_m {
                 let r = r_n.norm();
                 let rb = q.to_dcm() * (r_n / r);
@@ -610,7 +584,12 @@ mod tests {
         let inertia_inv = inertia.try_inverse().unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut a = Mekf::default();
-        a.initialise(Quat::from_dcm(&dcm_from_rotation_vector(&Vector3::new(0.3, -0.2, 1.0))), Vector3::new(0.01, -0.02, 0.005), P0_ATT, P0_RATE);
+        a.initialise(
+            Quat::from_dcm(&dcm_from_rotation_vector(&Vector3::new(0.3, -0.2, 1.0))),
+            Vector3::new(0.01, -0.02, 0.005),
+            P0_ATT,
+            P0_RATE,
+        );
         let mut b = a.clone();
         let (mut max_nis, mut max_p, mut max_q, mut max_w) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         let stars: Vec<Vector3<f64>> = (0..4).map(|_| (Vector3::z() * 3.0 + gauss3(&mut rng)).normalize()).collect();
@@ -630,10 +609,8 @@ mod tests {
             a.propagate(&inp, 0.1, 1e-14, 1e-13);
             dense::propagate(&mut b, &inp, 0.1, 1e-14, 1e-13);
             let a_true = dcm_from_rotation_vector(&Vector3::new(0.3 + 0.01 * t, -0.2 - 0.02 * t, 1.0 + 0.005 * t));
-            let mut vecs: Vec<(Vector3<f64>, Vector3<f64>, f64)> = stars
-                .iter()
-                .map(|v| ((a_true * v + gauss3(&mut rng) * 5e-5).normalize(), *v, 5e-5))
-                .collect();
+            let mut vecs: Vec<(Vector3<f64>, Vector3<f64>, f64)> =
+                stars.iter().map(|v| ((a_true * v + gauss3(&mut rng) * 5e-5).normalize(), *v, 5e-5)).collect();
             let bn = Vector3::new(0.3, -0.5, 0.8).normalize();
             vecs.push(((a_true * bn + gauss3(&mut rng) * 0.02).normalize(), bn, 0.02));
             for (s, v, sig) in &vecs {
@@ -691,15 +668,8 @@ mod tests {
         let mut a_true = Matrix3::identity();
         let mut w_true = Vector3::new(1e-3, -2e-3, 1.5e-3);
         let mut f = Mekf::default();
-        let a0_err = dcm_from_rotation_vector(
-            &(Vector3::new(1.0, 1.0, -1.0).normalize() * 10f64.to_radians()),
-        );
-        f.initialise(
-            Quat::from_dcm(&(a0_err * a_true)),
-            Vector3::zeros(),
-            0.2,
-            0.01,
-        );
+        let a0_err = dcm_from_rotation_vector(&(Vector3::new(1.0, 1.0, -1.0).normalize() * 10f64.to_radians()));
+        f.initialise(Quat::from_dcm(&(a0_err * a_true)), Vector3::zeros(), 0.2, 0.01);
         let (h, t_end) = (0.1, 900.0);
         let n_orbit_w = 2.0 * std::f64::consts::PI / 5676.8;
         let mut att_err = vec![];
@@ -714,11 +684,7 @@ mod tests {
             t += h;
             step += 1;
             let r_n = 6878e3
-                * Vector3::new(
-                    (n_orbit_w * t).cos(),
-                    (n_orbit_w * t).sin() * 0.766,
-                    (n_orbit_w * t).sin() * 0.643,
-                );
+                * Vector3::new((n_orbit_w * t).cos(), (n_orbit_w * t).sin() * 0.766, (n_orbit_w * t).sin() * 0.643);
             let inp = DynamicsInput {
                 inertia: &inertia,
                 inertia_inv: &inertia_inv,
@@ -732,10 +698,8 @@ mod tests {
             f.propagate(&inp, h, 1e-14, 1e-13);
             if step.is_multiple_of(2) {
                 let bore = a_true.transpose() * Vector3::z();
-                let mut seen: Vec<&Vector3<f64>> = cat
-                    .iter()
-                    .filter(|v| v.dot(&bore) > 30f64.to_radians().cos())
-                    .collect();
+                let mut seen: Vec<&Vector3<f64>> =
+                    cat.iter().filter(|v| v.dot(&bore) > 30f64.to_radians().cos()).collect();
                 seen.truncate(4);
                 for v in seen {
                     let s = a_true * v;
@@ -747,8 +711,7 @@ mod tests {
             let b_n = field.b_n(&r_n, t);
             let b_meas = mis * (a_true * b_n) + gauss3(&mut rng) * 1e-9;
             let sigma_dir = 1e-6 / b_meas.norm();
-            f.update_vector(&b_meas.normalize(), &b_n.normalize(), sigma_dir)
-                .unwrap();
+            f.update_vector(&b_meas.normalize(), &b_n.normalize(), sigma_dir).unwrap();
             if t > 300.0 {
                 att_err.push(principal_angle(&f.a_bn(), &a_true).to_degrees());
                 rate_err.push((f.omega_bn_b - w_true).norm());
@@ -782,10 +745,7 @@ mod tests {
         let (k3a, k3w) = (ad(&a3, &w3), wd(&w3));
         let (a4, w4) = (a + dt * k3a, w + dt * k3w);
         let (k4a, k4w) = (ad(&a4, &w4), wd(&w4));
-        (
-            a + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a),
-            w + dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w),
-        )
+        (a + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a), w + dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w))
     }
 
     /// Largest attitude error [rad] and rate error [rad/s] of a filter that knows the nominal
@@ -845,10 +805,16 @@ mod tests {
     #[test]
     fn tracks_a_tumble_with_a_wrong_inertia() {
         let (att, rate) = tumble_with_wrong_inertia(0.05);
-        eprintln!("tumble, sigma_J = 0.05: attitude error max {:.2e} deg, rate error max {rate:.2e} rad/s", att.to_degrees());
+        eprintln!(
+            "tumble, sigma_J = 0.05: attitude error max {:.2e} deg, rate error max {rate:.2e} rad/s",
+            att.to_degrees()
+        );
         assert!(att.to_degrees() < 0.05 && rate < 2e-3, "{att} rad, {rate} rad/s");
         let (att0, rate0) = tumble_with_wrong_inertia(0.0);
-        eprintln!("tumble, sigma_J = 0: attitude error max {:.2e} deg, rate error max {rate0:.2e} rad/s", att0.to_degrees());
+        eprintln!(
+            "tumble, sigma_J = 0: attitude error max {:.2e} deg, rate error max {rate0:.2e} rad/s",
+            att0.to_degrees()
+        );
         assert!(att0 > 0.05, "without the inertia noise the filter should drift: {att0} rad");
     }
 }

@@ -42,22 +42,13 @@ pub struct ModeManager {
 
 impl Default for ModeManager {
     fn default() -> Self {
-        ModeManager {
-            mode: Mode::Detumble,
-            dwell_s: 0.0,
-        }
+        ModeManager { mode: Mode::Detumble, dwell_s: 0.0 }
     }
 }
 
 impl ModeManager {
     /// Advances the logic by `h` seconds ending at time `t`; returns the reason of a switch.
-    pub fn update(
-        &mut self,
-        t: f64,
-        h: f64,
-        inp: &ModeInputs,
-        th: &ModeThresholds,
-    ) -> Option<String> {
+    pub fn update(&mut self, t: f64, h: f64, inp: &ModeInputs, th: &ModeThresholds) -> Option<String> {
         let converged = inp.mekf_initialised
             && inp.att_3sigma_rad < th.converged_att_rad
             && inp.rate_3sigma_rad_s < th.converged_rate_rad_s;
@@ -68,10 +59,7 @@ impl ModeManager {
                 } else {
                     self.dwell_s = 0.0;
                 }
-                if self.dwell_s >= th.handover_dwell_s
-                    && converged
-                    && inp.rate_est_rad_s < th.handover_rate_rad_s
-                {
+                if self.dwell_s >= th.handover_dwell_s && converged && inp.rate_est_rad_s < th.handover_rate_rad_s {
                     self.mode = Mode::Pointing;
                     self.dwell_s = 0.0;
                     return Some(format!(
@@ -128,12 +116,7 @@ mod tests {
     };
 
     fn inp(rate: f64, att3: f64) -> ModeInputs {
-        ModeInputs {
-            mekf_initialised: true,
-            rate_est_rad_s: rate,
-            att_3sigma_rad: att3,
-            rate_3sigma_rad_s: 1e-5,
-        }
+        ModeInputs { mekf_initialised: true, rate_est_rad_s: rate, att_3sigma_rad: att3, rate_3sigma_rad_s: 1e-5 }
     }
 
     /// Truth: the scripted sequence of the handover rule (rate below threshold for the dwell,
@@ -172,10 +155,7 @@ mod tests {
                 switched_at = Some(k);
             }
         }
-        assert!(
-            matches!(switched_at, Some(100) | Some(101)),
-            "{switched_at:?}"
-        );
+        assert!(matches!(switched_at, Some(100) | Some(101)), "{switched_at:?}");
         assert_eq!(m.mode, Mode::Pointing);
         // slewing at 0.01 rad/s stays in pointing; 0.06 rad/s falls back
         t += h;

@@ -208,20 +208,14 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 fn err(variable: &str, message: String) -> ParamError {
-    ParamError {
-        variable: variable.to_string(),
-        message,
-    }
+    ParamError { variable: variable.to_string(), message }
 }
 
 fn positive(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(err(
-            variable,
-            format!("is {x:e} {unit}; allowed: finite and > 0"),
-        ))
+        Err(err(variable, format!("is {x:e} {unit}; allowed: finite and > 0")))
     }
 }
 
@@ -229,10 +223,7 @@ fn non_negative(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     if x.is_finite() && x >= 0.0 {
         Ok(())
     } else {
-        Err(err(
-            variable,
-            format!("is {x:e} {unit}; allowed: finite and ≥ 0"),
-        ))
+        Err(err(variable, format!("is {x:e} {unit}; allowed: finite and ≥ 0")))
     }
 }
 
@@ -267,17 +258,11 @@ impl GncParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         let j = &self.inertia_b_kg_m2;
         if j.iter().any(|x| !x.is_finite()) {
-            return Err(err(
-                "J",
-                format!("has a non-finite element: {j:?}; allowed: finite"),
-            ));
+            return Err(err("J", format!("has a non-finite element: {j:?}; allowed: finite")));
         }
         let asym = (j - j.transpose()).abs().max();
         if asym > 1e-9 * j.abs().max().max(1e-300) {
-            return Err(err(
-                "J",
-                format!("is not symmetric (|J − Jᵀ|max = {asym:e} kg m²); allowed: symmetric"),
-            ));
+            return Err(err("J", format!("is not symmetric (|J − Jᵀ|max = {asym:e} kg m²); allowed: symmetric")));
         }
         let eig = j.symmetric_eigenvalues();
         if eig.min() <= 0.0 {
@@ -299,31 +284,15 @@ impl GncParams {
                 ),
             ));
         }
-        non_negative(
-            "bdot_gain",
-            self.bdot_gain_nms,
-            "N m s (0 selects the sizing formula)",
-        )?;
+        non_negative("bdot_gain", self.bdot_gain_nms, "N m s (0 selects the sizing formula)")?;
         positive("bdot_tau", self.bdot_tau_s, "s")?;
-        non_negative(
-            "detumble_wheel_gain",
-            self.detumble_wheel_gain_nms,
-            "N m s/rad (0 = wheel idle in DETUMBLE)",
-        )?;
-        positive(
-            "detumble_wheel_h_max",
-            self.detumble_wheel_h_max_nms,
-            "N m s",
-        )?;
+        non_negative("detumble_wheel_gain", self.detumble_wheel_gain_nms, "N m s/rad (0 = wheel idle in DETUMBLE)")?;
+        positive("detumble_wheel_h_max", self.detumble_wheel_h_max_nms, "N m s")?;
         ramp("detumble_assist_h", self.detumble_assist_h_nms, "N m s")?;
         ramp("detumble_assist_t", self.detumble_assist_t_s, "s")?;
         positive_vec("kp", &self.kp, "N m/rad")?;
         positive_vec("kd", &self.kd, "N m s/rad")?;
-        positive_vec(
-            "pointing_rate_limit",
-            &self.pointing_rate_limit_rad_s,
-            "rad/s",
-        )?;
+        positive_vec("pointing_rate_limit", &self.pointing_rate_limit_rad_s, "rad/s")?;
         positive_vec("slew_accel", &self.slew_accel_rad_s2, "rad/s2")?;
         positive("handover_rate", self.handover_rate_rad_s, "rad/s")?;
         non_negative("handover_dwell", self.handover_dwell_s, "s")?;
@@ -355,9 +324,7 @@ impl GncParams {
         non_negative("slew_gyro_torque", self.slew_gyro_torque_nm, "N m")?;
         non_negative("slew_angle", self.slew_angle_rad, "rad")?;
         positive("pointing_unload_h", self.pointing_unload_h_nms, "N m s")?;
-        if !(self.unload_h_target_nms.is_finite()
-            && self.unload_h_target_nms.abs() < 0.5 * self.rw_h_max_nms)
-        {
+        if !(self.unload_h_target_nms.is_finite() && self.unload_h_target_nms.abs() < 0.5 * self.rw_h_max_nms) {
             return Err(err(
                 "unload_h_target",
                 format!(
@@ -370,25 +337,15 @@ impl GncParams {
         if !(self.orbit_a_m.is_finite() && self.orbit_a_m > R_EARTH_M) {
             return Err(err(
                 "orbit_a",
-                format!(
-                    "is {:e} m; allowed: finite and > the Earth radius {R_EARTH_M:e} m",
-                    self.orbit_a_m
-                ),
+                format!("is {:e} m; allowed: finite and > the Earth radius {R_EARTH_M:e} m", self.orbit_a_m),
             ));
         }
-        if !(self.orbit_i_rad.is_finite()
-            && (0.0..=std::f64::consts::PI).contains(&self.orbit_i_rad))
+        if !(self.orbit_i_rad.is_finite() && (0.0..=std::f64::consts::PI).contains(&self.orbit_i_rad)) {
+            return Err(err("orbit_i", format!("is {:e} rad; allowed: [0, π]", self.orbit_i_rad)));
+        }
+        for (name, g) in
+            [("field_g10", self.field_g10_nt), ("field_g11", self.field_g11_nt), ("field_h11", self.field_h11_nt)]
         {
-            return Err(err(
-                "orbit_i",
-                format!("is {:e} rad; allowed: [0, π]", self.orbit_i_rad),
-            ));
-        }
-        for (name, g) in [
-            ("field_g10", self.field_g10_nt),
-            ("field_g11", self.field_g11_nt),
-            ("field_h11", self.field_h11_nt),
-        ] {
             if !g.is_finite() {
                 return Err(err(name, format!("is {g:e} nT; allowed: finite")));
             }
@@ -396,8 +353,7 @@ impl GncParams {
         if self.onboard_field().is_none() {
             return Err(err(
                 "field_g10",
-                "g10 = g11 = h11 = 0 nT gives no field; allowed: at least one non-zero coefficient"
-                    .into(),
+                "g10 = g11 = h11 = 0 nT gives no field; allowed: at least one non-zero coefficient".into(),
             ));
         }
         positive("st_sigma", self.st_sigma_rad, "rad")?;
@@ -414,23 +370,14 @@ impl GncParams {
         positive("mekf_p0_att", self.mekf_p0_att_rad, "rad")?;
         positive("mekf_p0_rate", self.mekf_p0_rate_rad_s, "rad/s")?;
         positive("mekf_converged_att", self.mekf_converged_att_rad, "rad")?;
-        positive(
-            "mekf_converged_rate",
-            self.mekf_converged_rate_rad_s,
-            "rad/s",
-        )?;
+        positive("mekf_converged_rate", self.mekf_converged_rate_rad_s, "rad/s")?;
         positive("mekf_reinit_angle", self.mekf_reinit_angle_rad, "rad")?;
         Ok(())
     }
 
     /// The onboard dipole model (None only for all-zero coefficients).
     pub fn onboard_field(&self) -> Option<DipoleField> {
-        DipoleField::new(
-            self.field_model,
-            self.field_g10_nt,
-            self.field_g11_nt,
-            self.field_h11_nt,
-        )
+        DipoleField::new(self.field_model, self.field_g10_nt, self.field_g11_nt, self.field_h11_nt)
     }
 }
 
@@ -459,10 +406,7 @@ mod tests {
         assert_eq!(e.variable, "kd[2]");
         assert!(e.to_string().contains("> 0"), "{e}");
 
-        let p = GncParams {
-            bdot_tau_s: f64::NAN,
-            ..Default::default()
-        };
+        let p = GncParams { bdot_tau_s: f64::NAN, ..Default::default() };
         assert_eq!(p.validate().unwrap_err().variable, "bdot_tau");
 
         let mut p = GncParams::default();
@@ -473,30 +417,18 @@ mod tests {
         p.a_target_bn[(0, 0)] = 2.0;
         assert_eq!(p.validate().unwrap_err().variable, "A_BN_target");
 
-        let p = GncParams {
-            mtq_max_am2: -30.0,
-            ..Default::default()
-        };
+        let p = GncParams { mtq_max_am2: -30.0, ..Default::default() };
         let e = p.validate().unwrap_err();
         assert_eq!(e.variable, "mtq_max");
         assert!(e.to_string().contains("-3e1"), "{e}");
 
-        let p = GncParams {
-            detumble_wheel_gain_nms: -1.0,
-            ..Default::default()
-        };
+        let p = GncParams { detumble_wheel_gain_nms: -1.0, ..Default::default() };
         assert_eq!(p.validate().unwrap_err().variable, "detumble_wheel_gain");
-        let p = GncParams {
-            detumble_wheel_h_max_nms: 20.0,
-            ..Default::default()
-        };
+        let p = GncParams { detumble_wheel_h_max_nms: 20.0, ..Default::default() };
         let e = p.validate().unwrap_err();
         assert_eq!(e.variable, "detumble_wheel_h_max");
         assert!(e.to_string().contains("rw_h_max"), "{e}");
-        let p = GncParams {
-            pointing_unload_h_nms: 0.0,
-            ..Default::default()
-        };
+        let p = GncParams { pointing_unload_h_nms: 0.0, ..Default::default() };
         assert_eq!(p.validate().unwrap_err().variable, "pointing_unload_h");
         // the ramp of the wheel assist and the gyroscopic slew limit
         let h = |r| GncParams { detumble_assist_h_nms: r, ..Default::default() };
@@ -514,44 +446,21 @@ mod tests {
             let e = p.validate().unwrap_err();
             assert_eq!(e.variable, var, "{e}");
         }
-        let e = GncParams {
-            detumble_assist_h_nms: [8.0, 7.0],
-            ..Default::default()
-        }
-        .validate()
-        .unwrap_err();
+        let e = GncParams { detumble_assist_h_nms: [8.0, 7.0], ..Default::default() }.validate().unwrap_err();
         assert!(e.to_string().contains("7e0") && e.to_string().contains("8e0"), "{e}");
         for v in [-1e-4, f64::NAN] {
-            let p = GncParams {
-                slew_gyro_torque_nm: v,
-                ..Default::default()
-            };
+            let p = GncParams { slew_gyro_torque_nm: v, ..Default::default() };
             assert_eq!(p.validate().unwrap_err().variable, "slew_gyro_torque");
         }
-        assert!(GncParams {
-            slew_gyro_torque_nm: 0.0,
-            ..Default::default()
-        }
-        .validate()
-        .is_ok());
+        assert!(GncParams { slew_gyro_torque_nm: 0.0, ..Default::default() }.validate().is_ok());
         // the inertia knowledge of the MEKF: a relative 1 sigma in [0, 1]
         for v in [-0.01, 1.5, f64::NAN, f64::INFINITY] {
-            let e = GncParams {
-                mekf_inertia_sigma: v,
-                ..Default::default()
-            }
-            .validate()
-            .unwrap_err();
+            let e = GncParams { mekf_inertia_sigma: v, ..Default::default() }.validate().unwrap_err();
             assert_eq!(e.variable, "mekf_inertia_sigma", "{v}: {e}");
             assert!(e.to_string().contains(&format!("{v:e}")), "{e}");
         }
         for v in [0.0, 1.0] {
-            assert!(GncParams {
-                mekf_inertia_sigma: v,
-                ..Default::default()
-            }
-            .validate()
-            .is_ok());
+            assert!(GncParams { mekf_inertia_sigma: v, ..Default::default() }.validate().is_ok());
         }
     }
 }

@@ -86,11 +86,7 @@ pub fn gyroscopic_rate_limit(rate_limit: &Vector3<f64>, h_rw_nms: f64, gyro_torq
 }
 
 /// Gravity-gradient torque 3μ/r³ r̂_B × (J r̂_B) [N m].
-pub fn gravity_gradient_torque(
-    a_bn: &Matrix3<f64>,
-    r_n_m: &Vector3<f64>,
-    inertia: &Matrix3<f64>,
-) -> Vector3<f64> {
+pub fn gravity_gradient_torque(a_bn: &Matrix3<f64>, r_n_m: &Vector3<f64>, inertia: &Matrix3<f64>) -> Vector3<f64> {
     let r = r_n_m.norm();
     if !(r > 0.0 && r.is_finite()) {
         return Vector3::zeros();
@@ -120,10 +116,7 @@ pub struct Allocation {
 /// Wheel torque limited to ±max and to zero where it would drive |h| beyond h_max.
 pub fn limit_wheel_torque(cmd: f64, h_rw: f64, lim: &ActuatorLimits) -> f64 {
     let c = cmd.clamp(-lim.rw_torque_max_nm, lim.rw_torque_max_nm);
-    if !c.is_finite()
-        || (h_rw >= lim.rw_h_max_nms && c > 0.0)
-        || (h_rw <= -lim.rw_h_max_nms && c < 0.0)
-    {
+    if !c.is_finite() || (h_rw >= lim.rw_h_max_nms && c > 0.0) || (h_rw <= -lim.rw_h_max_nms && c < 0.0) {
         0.0
     } else {
         c
@@ -157,31 +150,19 @@ pub fn allocate(
             // s = b̂_z²/(b̂_z² + μ): 1 where the wheel can supply the along-b part, 0 where not
             let (tau_w, s_w) = if mu.is_finite() && bh.z * bh.z + mu > 0.0 {
                 let den = bh.z * bh.z + mu;
-                (
-                    (bh.z * bh.dot(tau) + mu * tau_w_unload) / den,
-                    bh.z * bh.z / den,
-                )
+                ((bh.z * bh.dot(tau) + mu * tau_w_unload) / den, bh.z * bh.z / den)
             } else {
                 (tau_w_unload, 0.0)
             };
             let tau_w = tau_w.clamp(-lim.rw_torque_max_nm, lim.rw_torque_max_nm);
-            let demand = Vector3::new(
-                tau.x,
-                tau.y,
-                s_w * (tau.z - tau_w) - (1.0 - s_w) * tau_w_unload,
-            );
-            let m =
-                saturate_keep_direction(&(b.cross(&demand) / b.norm_squared()), lim.mtq_max_am2);
+            let demand = Vector3::new(tau.x, tau.y, s_w * (tau.z - tau_w) - (1.0 - s_w) * tau_w_unload);
+            let m = saturate_keep_direction(&(b.cross(&demand) / b.norm_squared()), lim.mtq_max_am2);
             (m, m.cross(b))
         }
         _ => (Vector3::zeros(), Vector3::zeros()),
     };
     let rw = limit_wheel_torque(tau_mtq.z - tau.z, h_rw, lim);
-    Allocation {
-        m_cmd_b_am2: m,
-        rw_torque_cmd_nm: rw,
-        tau_mtq_b_nm: tau_mtq,
-    }
+    Allocation { m_cmd_b_am2: m, rw_torque_cmd_nm: rw, tau_mtq_b_nm: tau_mtq }
 }
 
 /// Momentum dump before the slew (cross-product law, M&C §7.4.2). With ΔH = Jω + (h − h_t)ẑ,
@@ -230,11 +211,7 @@ pub fn dump_momentum_vector(
         _ => (Vector3::zeros(), Vector3::zeros()),
     };
     let rw = limit_wheel_torque(tau_mtq.z + k_z * omega_z, h_rw, lim);
-    Allocation {
-        m_cmd_b_am2: m,
-        rw_torque_cmd_nm: rw,
-        tau_mtq_b_nm: tau_mtq,
-    }
+    Allocation { m_cmd_b_am2: m, rw_torque_cmd_nm: rw, tau_mtq_b_nm: tau_mtq }
 }
 
 #[cfg(test)]
@@ -242,11 +219,7 @@ mod tests {
     use super::*;
     use adcs_core::attitude::dcm_from_rotation_vector;
 
-    const LIM: ActuatorLimits = ActuatorLimits {
-        mtq_max_am2: 30.0,
-        rw_torque_max_nm: 26.5e-3,
-        rw_h_max_nms: 18.0,
-    };
+    const LIM: ActuatorLimits = ActuatorLimits { mtq_max_am2: 30.0, rw_torque_max_nm: 26.5e-3, rw_h_max_nms: 18.0 };
 
     /// Truth: the formula τ = −kp∘θ − kd∘ω, element by element, to 1e-12 (small errors).
     #[test]
@@ -261,23 +234,14 @@ mod tests {
             let theta = attitude_error(&a_est, &Matrix3::identity());
             let w = Vector3::new((0.2 * f).cos(), (0.5 * f).sin(), (0.9 * f).cos()) * 1e-4;
             let tau = pd_torque(&theta, &w, &kp, &kd, &lim);
-            let expect = Vector3::new(
-                -kp.x * theta.x - kd.x * w.x,
-                -kp.y * theta.y - kd.y * w.y,
-                -kp.z * theta.z - kd.z * w.z,
-            );
+            let expect =
+                Vector3::new(-kp.x * theta.x - kd.x * w.x, -kp.y * theta.y - kd.y * w.y, -kp.z * theta.z - kd.z * w.z);
             assert!((tau - expect).amax() < 1e-12);
             // θ is the rotation vector of A_est relative to the target (sign convention)
             assert!((theta - phi).norm() < 1e-8);
         }
         // beyond the rate limit the torque drives the rate towards −sign(θ) ω_max
-        let tau = pd_torque(
-            &Vector3::new(1.0, 0.0, 0.0),
-            &Vector3::new(-2e-3, 0.0, 0.0),
-            &kp,
-            &kd,
-            &lim,
-        );
+        let tau = pd_torque(&Vector3::new(1.0, 0.0, 0.0), &Vector3::new(-2e-3, 0.0, 0.0), &kp, &kd, &lim);
         assert!(tau.x.abs() < 1e-15);
     }
 
@@ -382,23 +346,9 @@ mod tests {
         assert!(a.m_cmd_b_am2.dot(&b).abs() < 1e-12 * a.m_cmd_b_am2.norm() * b.norm());
         let body = a.tau_mtq_b_nm - a.rw_torque_cmd_nm * Vector3::z();
         assert!((body - tau).norm() < 1e-12 * tau.norm(), "{body:?}");
-        let a = allocate(
-            &Vector3::new(0.0, 0.0, -1.0),
-            0.0,
-            0.05,
-            Some(&b),
-            0.0,
-            &LIM,
-        );
+        let a = allocate(&Vector3::new(0.0, 0.0, -1.0), 0.0, 0.05, Some(&b), 0.0, &LIM);
         assert_eq!(a.rw_torque_cmd_nm, 26.5e-3);
-        let a = allocate(
-            &Vector3::new(0.0, 0.0, -1.0),
-            0.0,
-            0.05,
-            Some(&b),
-            18.0,
-            &LIM,
-        );
+        let a = allocate(&Vector3::new(0.0, 0.0, -1.0), 0.0, 0.05, Some(&b), 18.0, &LIM);
         assert_eq!(a.rw_torque_cmd_nm, 0.0);
     }
 
@@ -413,11 +363,7 @@ mod tests {
         assert!((a.m_cmd_b_am2.amax() - 30.0).abs() < 1e-12);
         for &h in &[2.0, -2.0] {
             let a = allocate(&Vector3::zeros(), 1e-3 * h, 0.05, Some(&b), h, &LIM);
-            assert!(
-                a.rw_torque_cmd_nm * h < 0.0,
-                "h = {h}: ḣ = {}",
-                a.rw_torque_cmd_nm
-            );
+            assert!(a.rw_torque_cmd_nm * h < 0.0, "h = {h}: ḣ = {}", a.rw_torque_cmd_nm);
         }
         // no field: zero dipole, the wheel still takes Z
         let a = allocate(&Vector3::new(1e-4, 1e-4, 1e-3), 0.0, 0.05, None, 0.0, &LIM);
@@ -455,9 +401,7 @@ mod tests {
             }
             assert!(dh.dot(&a.tau_mtq_b_nm) <= 0.0);
             let body_z = a.tau_mtq_b_nm.z - a.rw_torque_cmd_nm;
-            assert!(
-                (body_z + 6.0 * w.z).abs() <= 1e-12 * (a.tau_mtq_b_nm.z.abs() + 6.0 * w.z.abs())
-            );
+            assert!((body_z + 6.0 * w.z).abs() <= 1e-12 * (a.tau_mtq_b_nm.z.abs() + 6.0 * w.z.abs()));
         }
         let big = dump_momentum(&Vector3::zeros(), &j, 2.5, 0.0, 2e-3, 6.0, Some(&b), &LIM);
         // ΔH = 2.5 ẑ: ΔH × b = 2.5 (1.5e-5, 2e-5, 0) → both X and Y saturated, Z zero (bang-bang)

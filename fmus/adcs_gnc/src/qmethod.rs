@@ -65,11 +65,8 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
         }
         let (si, vi) = (si / ns, vi / nv);
         for j in 0..i {
-            let (sj, vj) = if j < 4 {
-                (unit_b[j], unit_n[j])
-            } else {
-                (s_b[j] / s_b[j].norm(), v_n[j] / v_n[j].norm())
-            };
+            let (sj, vj) =
+                if j < 4 { (unit_b[j], unit_n[j]) } else { (s_b[j] / s_b[j].norm(), v_n[j] / v_n[j].norm()) };
             // squared sines (compared with the squared limit below: no square roots)
             best_sep_b = best_sep_b.max(si.cross(&sj).norm_squared());
             best_sep_n = best_sep_n.max(vi.cross(&vj).norm_squared());
@@ -90,8 +87,7 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
     let sigma = b.trace();
     let s = b + b.transpose();
     let mut k = Matrix4::zeros();
-    k.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(s - sigma * Matrix3::identity()));
+    k.fixed_view_mut::<3, 3>(0, 0).copy_from(&(s - sigma * Matrix3::identity()));
     k.fixed_view_mut::<3, 1>(0, 3).copy_from(&z);
     k.fixed_view_mut::<1, 3>(3, 0).copy_from(&z.transpose());
     k[(3, 3)] = sigma;
@@ -119,11 +115,11 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
 /// full symmetric eigen-decomposition.
 fn largest_eigenpair_by_decomposition(k: &Matrix4<f64>) -> (Vector4<f64>, f64) {
     let eig = k.symmetric_eigen();
-    let (i_max, lambda_max) = eig
-        .eigenvalues
-        .iter()
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |acc, (i, &l)| if l > acc.1 { (i, l) } else { acc });
+    let (i_max, lambda_max) =
+        eig.eigenvalues
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |acc, (i, &l)| if l > acc.1 { (i, l) } else { acc });
     (eig.eigenvectors.column(i_max).into(), lambda_max)
 }
 
@@ -193,10 +189,8 @@ fn largest_eigenpair(
     }
     // adj(M) is symmetric (M is); its diagonal holds the principal 3×3 minors
     let diag: [f64; 4] = std::array::from_fn(|j| minor3(&m, others(j), others(j)));
-    let (j, _) = diag
-        .iter()
-        .enumerate()
-        .fold((0, -1.0), |acc, (i, &x)| if x.abs() > acc.1 { (i, x.abs()) } else { acc });
+    let (j, _) =
+        diag.iter().enumerate().fold((0, -1.0), |acc, (i, &x)| if x.abs() > acc.1 { (i, x.abs()) } else { acc });
     let v = Vector4::from_fn(|i, _| {
         if i == j {
             diag[j]
@@ -235,11 +229,8 @@ mod tests {
     fn exact_on_exact_vectors() {
         for case in 0..40 {
             let f = case as f64;
-            let a = dcm_from_rotation_vector(&Vector3::new(
-                (0.7 * f).sin() * 3.0,
-                (1.3 * f).cos() * 2.0,
-                0.37 * f % 3.1,
-            ));
+            let a =
+                dcm_from_rotation_vector(&Vector3::new((0.7 * f).sin() * 3.0, (1.3 * f).cos() * 2.0, 0.37 * f % 3.1));
             let s: Vec<_> = stars().to_vec();
             let v: Vec<_> = s.iter().map(|si| a.transpose() * si).collect();
             let n = 2 + case % 3;
@@ -261,7 +252,11 @@ mod tests {
         let mut worst_l: f64 = 0.0;
         for case in 0..2000 {
             let axis: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(&mut rng));
-            let angle = if case % 10 == 0 { std::f64::consts::PI - 1e-6 * case as f64 } else { 3.0 * (case as f64 * 0.37).sin() };
+            let angle = if case % 10 == 0 {
+                std::f64::consts::PI - 1e-6 * case as f64
+            } else {
+                3.0 * (case as f64 * 0.37).sin()
+            };
             let a = dcm_from_rotation_vector(&(axis.normalize() * angle));
             let n = 2 + case % 3;
             let noise = if case % 2 == 0 { 10.0 * crate::params::ARCSEC } else { 1f64.to_radians() };

@@ -35,19 +35,11 @@ fn print(tag: &str, m: &sim::Metrics) {
 }
 
 fn assert_pointing_goals(m: &sim::Metrics) {
-    assert!(
-        m.pointing_samples > 10_000,
-        "{} samples",
-        m.pointing_samples
-    );
+    assert!(m.pointing_samples > 10_000, "{} samples", m.pointing_samples);
     assert!(m.ape_p9973_deg < 0.5, "APE {}", m.ape_p9973_deg);
     assert!(m.rpe_p9973_deg_s < 0.005, "RPE {}", m.rpe_p9973_deg_s);
     assert!(m.ad_error_p9973_deg < 0.01, "AD {}", m.ad_error_p9973_deg);
-    assert!(
-        m.rate_error_p9973_rad_s < 1e-5,
-        "rate error {}",
-        m.rate_error_p9973_rad_s
-    );
+    assert!(m.rate_error_p9973_rad_s < 1e-5, "rate error {}", m.rate_error_p9973_rad_s);
 }
 
 /// Truth: the simple truth model of `sim/` over 3 orbits with the default parameters, i.e.
@@ -64,36 +56,17 @@ fn assert_pointing_goals(m: &sim::Metrics) {
 /// with the plain B-dot, see `plain_bdot_default_scenario`).
 #[test]
 fn default_scenario_meets_goals() {
-    let sc = Scenario {
-        settle_s: 6500.0,
-        ..Default::default()
-    };
+    let sc = Scenario { settle_s: 6500.0, ..Default::default() };
     let m = run(&sc, GncParams::default());
     print("default", &m);
     for e in &m.events {
         eprintln!("  event: {e}");
     }
-    assert!(
-        m.detumble_time_s <= 0.9 * T_ORB,
-        "detumble {} s",
-        m.detumble_time_s
-    );
-    assert!(
-        m.rate_5e3_time_s <= 1.75 * T_ORB,
-        "|w| <= 5e-3 at {} s",
-        m.rate_5e3_time_s
-    );
-    assert!(
-        m.handover_time_s <= 1.75 * T_ORB,
-        "handover {} s",
-        m.handover_time_s
-    );
+    assert!(m.detumble_time_s <= 0.9 * T_ORB, "detumble {} s", m.detumble_time_s);
+    assert!(m.rate_5e3_time_s <= 1.75 * T_ORB, "|w| <= 5e-3 at {} s", m.rate_5e3_time_s);
+    assert!(m.handover_time_s <= 1.75 * T_ORB, "handover {} s", m.handover_time_s);
     assert_pointing_goals(&m);
-    assert!(
-        m.ape_settle_s < 6500.0,
-        "APE > 0.5 deg until handover + {} s",
-        m.ape_settle_s
-    );
+    assert!(m.ape_settle_s < 6500.0, "APE > 0.5 deg until handover + {} s", m.ape_settle_s);
     assert!(
         m.handover_time_s + m.ape_settle_s <= 2.7 * T_ORB,
         "fine pointing from {} s",
@@ -118,40 +91,15 @@ fn default_scenario_meets_goals() {
 /// pointing goals hold from 4000 s after the handover (APE last above 0.5° at + 1602 s).
 #[test]
 fn plain_bdot_default_scenario() {
-    let sc = Scenario {
-        settle_s: 4000.0,
-        ..Default::default()
-    };
-    let m = run(
-        &sc,
-        GncParams {
-            detumble_wheel_gain_nms: 0.0,
-            ..Default::default()
-        },
-    );
+    let sc = Scenario { settle_s: 4000.0, ..Default::default() };
+    let m = run(&sc, GncParams { detumble_wheel_gain_nms: 0.0, ..Default::default() });
     print("plain B-dot", &m);
-    assert!(
-        m.detumble_time_s <= 1.06 * T_ORB,
-        "detumble {} s",
-        m.detumble_time_s
-    );
-    assert!(
-        m.handover_time_s <= 1.92 * T_ORB,
-        "handover {} s",
-        m.handover_time_s
-    );
+    assert!(m.detumble_time_s <= 1.06 * T_ORB, "detumble {} s", m.detumble_time_s);
+    assert!(m.handover_time_s <= 1.92 * T_ORB, "handover {} s", m.handover_time_s);
     assert_eq!(m.rw_h_at_handover_nms, 0.0);
-    assert!(
-        !m.events.iter().any(|e| e.contains("dumping")),
-        "{:?}",
-        m.events
-    );
+    assert!(!m.events.iter().any(|e| e.contains("dumping")), "{:?}", m.events);
     assert_pointing_goals(&m);
-    assert!(
-        m.rw_h_max_abs_nms < 0.5 * 18.0,
-        "wheel {}",
-        m.rw_h_max_abs_nms
-    );
+    assert!(m.rw_h_max_abs_nms < 0.5 * 18.0, "wheel {}", m.rw_h_max_abs_nms);
 }
 
 /// The tuning study behind the B-dot defaults, wheel idle (run with `-- --ignored --nocapture`).
@@ -160,11 +108,7 @@ fn plain_bdot_default_scenario() {
 fn tuning_study_bdot() {
     for &k in &[0.0, 0.5, 1.0, 2.0, 4.0, 8.0] {
         for &tau in &[0.2, 0.5, 1.0, 2.0] {
-            let sc = Scenario {
-                stop_at_rate: Some(4e-3),
-                duration_s: 2.2 * T_ORB,
-                ..Default::default()
-            };
+            let sc = Scenario { stop_at_rate: Some(4e-3), duration_s: 2.2 * T_ORB, ..Default::default() };
             let p = GncParams {
                 bdot_gain_nms: k,
                 bdot_tau_s: tau,
@@ -182,15 +126,11 @@ fn tuning_study_bdot() {
 #[test]
 #[ignore]
 fn tuning_study_pointing_trace() {
-    let ang: f64 = std::env::var("ANG0")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(120.0);
+    let ang: f64 = std::env::var("ANG0").map(|s| s.parse().unwrap()).unwrap_or(120.0);
     let a0 = adcs_core::attitude::dcm_from_rotation_vector(
         &(nalgebra::Vector3::new(1.0, -2.0, 0.5).normalize() * ang.to_radians()),
     );
-    let w0: f64 = std::env::var("W0")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(1e-3);
+    let w0: f64 = std::env::var("W0").map(|s| s.parse().unwrap()).unwrap_or(1e-3);
     let sc = Scenario {
         omega0: nalgebra::Vector3::new(w0, -w0, w0),
         a0,
@@ -224,15 +164,9 @@ fn tuning_study_pointing_grid() {
     let kps: Vec<f64> = std::env::var("KPS")
         .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
         .unwrap_or(vec![0.01, 0.02, 0.04]);
-    let zeta: f64 = std::env::var("ZETA")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(1.0);
-    let ku: f64 = std::env::var("KU")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(2e-3);
-    let rl: f64 = std::env::var("RL")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(1e-3);
+    let zeta: f64 = std::env::var("ZETA").map(|s| s.parse().unwrap()).unwrap_or(1.0);
+    let ku: f64 = std::env::var("KU").map(|s| s.parse().unwrap()).unwrap_or(2e-3);
+    let rl: f64 = std::env::var("RL").map(|s| s.parse().unwrap()).unwrap_or(1e-3);
     for &kp in &kps {
         let kd = 2.0 * zeta * (kp * 70.0f64).sqrt();
         let sc = Scenario {
@@ -264,9 +198,7 @@ fn tuning_study_pointing_grid() {
 fn default_scenario_trace() {
     let sc = Scenario {
         trace_every_s: Some(300.0),
-        settle_s: std::env::var("SETTLE")
-            .map(|s| s.parse().unwrap())
-            .unwrap_or(2000.0),
+        settle_s: std::env::var("SETTLE").map(|s| s.parse().unwrap()).unwrap_or(2000.0),
         ..Default::default()
     };
     let mut p = GncParams::default();
@@ -307,25 +239,17 @@ fn default_scenario_trace() {
 #[ignore]
 fn tuning_study_wheel_assist() {
     let list = |name: &str, def: Vec<f64>| -> Vec<f64> {
-        std::env::var(name)
-            .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
-            .unwrap_or(def)
+        std::env::var(name).map(|s| s.split(',').map(|x| x.parse().unwrap()).collect()).unwrap_or(def)
     };
     let kws = list("KWS", vec![0.05, 0.2, 1.0, 5.0]);
     let caps = list("HCAPS", vec![0.5, 1.0, 2.0, 4.0, 8.0]);
     for &kw in &kws {
         for &cap in &caps {
             let sc = Scenario {
-                settle_s: std::env::var("SETTLE")
-                    .map(|s| s.parse().unwrap())
-                    .unwrap_or(3000.0),
+                settle_s: std::env::var("SETTLE").map(|s| s.parse().unwrap()).unwrap_or(3000.0),
                 ..Default::default()
             };
-            let mut p = GncParams {
-                detumble_wheel_gain_nms: kw,
-                detumble_wheel_h_max_nms: cap,
-                ..Default::default()
-            };
+            let mut p = GncParams { detumble_wheel_gain_nms: kw, detumble_wheel_h_max_nms: cap, ..Default::default() };
             if let Ok(v) = std::env::var("HUNLOAD") {
                 p.pointing_unload_h_nms = v.parse().unwrap();
             }
@@ -350,12 +274,7 @@ fn robustness_study_wheel_assist() {
     if let Ok(v) = std::env::var("HCAP") {
         p.detumble_wheel_h_max_nms = v.parse().unwrap();
     }
-    let signs = [
-        (1.0, 1.0, 1.0),
-        (1.0, -1.0, 1.0),
-        (-1.0, 1.0, 1.0),
-        (1.0, 1.0, -1.0),
-    ];
+    let signs = [(1.0, 1.0, 1.0), (1.0, -1.0, 1.0), (-1.0, 1.0, 1.0), (1.0, 1.0, -1.0)];
     for seed in 1..=3u64 {
         for &(sx, sy, sz) in &signs {
             let sc = Scenario {

@@ -39,11 +39,7 @@ fn meas(a: &Matrix3<f64>, t: f64) -> Measurements {
 fn initialize_takes_the_q_method() {
     let a = dcm_from_rotation_vector(&Vector3::new(0.3, -0.2, 1.1));
     // the hand-made field is not the onboard dipole: keep it out of the filter here
-    let mut g = Gnc::new(GncParams {
-        mekf_use_mag: false,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut g = Gnc::new(GncParams { mekf_use_mag: false, ..Default::default() }).unwrap();
     let o = g.initialize(0.0, &meas(&a, 0.0)).clone();
     assert!(o.qm_valid && o.mekf_initialised);
     assert!(principal_angle(&o.a_bn_qm, &a) < 1e-9);
@@ -75,10 +71,7 @@ fn serde_round_trip_is_bit_identical() {
         assert_eq!(o1, o2);
         t += 0.1;
     }
-    assert_eq!(
-        postcard::to_stdvec(&g).unwrap(),
-        postcard::to_stdvec(&g2).unwrap()
-    );
+    assert_eq!(postcard::to_stdvec(&g).unwrap(), postcard::to_stdvec(&g2).unwrap());
 }
 
 /// Truth: the brief's safe commands — fewer than 2 stars: qm_valid false, logged; zero or NaN
@@ -123,10 +116,7 @@ fn bad_input_gives_safe_commands() {
     m.mag_b_t = Vector3::zeros();
     let o = g.step(0.2, 0.1, &m).clone();
     assert_eq!(o.m_cmd_b_am2, Vector3::zeros());
-    assert!(g
-        .take_warnings()
-        .iter()
-        .any(|e| e.contains("magnetometer sample refused")));
+    assert!(g.take_warnings().iter().any(|e| e.contains("magnetometer sample refused")));
     // mag_valid false: same
     let mut m = meas(&a, 0.4);
     m.mag_valid = false;
@@ -153,10 +143,7 @@ fn new_refuses_bad_parameters() {
     p.kp[0] = -1.0;
     let e = Gnc::new(p).unwrap_err();
     assert_eq!(e.variable, "kp[1]");
-    let p = GncParams {
-        inertia_b_kg_m2: Matrix3::zeros(),
-        ..Default::default()
-    };
+    let p = GncParams { inertia_b_kg_m2: Matrix3::zeros(), ..Default::default() };
     assert_eq!(Gnc::new(p).unwrap_err().variable, "J");
 }
 
@@ -170,12 +157,7 @@ fn detumble_command_dissipates() {
     let mut t = 0.0;
     let mk = |t: f64| {
         let a = dcm_from_rotation_vector(&(w * t));
-        Measurements {
-            mag_b_t: a * b_n,
-            mag_valid: true,
-            mag_new: true,
-            ..Default::default()
-        }
+        Measurements { mag_b_t: a * b_n, mag_valid: true, mag_new: true, ..Default::default() }
     };
     g.initialize(0.0, &mk(0.0));
     for _ in 0..100 {
@@ -276,10 +258,7 @@ fn the_detumbling_is_timed_from_the_start_time() {
 
 fn late_budget_by_hand(t_start: f64) {
     let w = Vector3::new(0.0, 0.0, 0.01);
-    let p = GncParams {
-        detumble_assist_t_s: [100.0, 140.0],
-        ..slow_spin_params()
-    };
+    let p = GncParams { detumble_assist_t_s: [100.0, 140.0], ..slow_spin_params() };
     let (gain, tmax) = (p.detumble_wheel_gain_nms, p.rw_torque_max_nm);
     let mut g = Gnc::new(p).unwrap();
     let h_rw = 0.1;
@@ -322,11 +301,7 @@ fn late_budget_by_hand(t_start: f64) {
 /// the whole momentum is to dump.
 #[test]
 fn momentum_dump_before_the_slew() {
-    let p = GncParams {
-        mekf_use_mag: false,
-        handover_dwell_s: 1.0,
-        ..Default::default()
-    };
+    let p = GncParams { mekf_use_mag: false, handover_dwell_s: 1.0, ..Default::default() };
     let mut g = Gnc::new(p).unwrap();
     let a = dcm_from_rotation_vector(&Vector3::new(2.8, -0.3, 0.2));
     let mk = |t: f64, h: f64| {
@@ -348,9 +323,7 @@ fn momentum_dump_before_the_slew() {
             assert!(m.norm() > 0.0 && m.amax() <= 30.0, "{m:?}");
             let _ = &b;
             let mz = m.cross(&b).z;
-            assert!(
-                (mz - o.rw_torque_cmd_nm - o.tau_demand_b_nm.z).abs() <= 1e-12 * mz.abs().max(1e-9)
-            );
+            assert!((mz - o.rw_torque_cmd_nm - o.tau_demand_b_nm.z).abs() <= 1e-12 * mz.abs().max(1e-9));
             dumping_steps += 1;
             if dumping_steps == 5 {
                 break;
@@ -360,8 +333,7 @@ fn momentum_dump_before_the_slew() {
     assert_eq!(dumping_steps, 5, "no handover");
     let ev = g.take_events();
     assert!(
-        ev.iter().any(|e| e.contains("DETUMBLE -> POINTING"))
-            && ev.iter().any(|e| e.contains("dumping the momentum")),
+        ev.iter().any(|e| e.contains("DETUMBLE -> POINTING")) && ev.iter().any(|e| e.contains("dumping the momentum")),
         "{ev:?}"
     );
     let o = g.step(t, 0.1, &mk(t + 0.1, 0.1)).clone();

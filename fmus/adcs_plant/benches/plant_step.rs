@@ -12,10 +12,7 @@ use std::hint::black_box;
 fn bench_step(c: &mut Criterion) {
     // Mission-like: default scenario (tilted field, gravity gradient, residual dipole), with a
     // magnetorquer and a wheel command, so every torque reads the environment at every stage.
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::new(12.0, -7.5, 3.0),
-        rw_torque_cmd_nm: 1e-3,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(12.0, -7.5, 3.0), rw_torque_cmd_nm: 1e-3 };
     let mut plant = Plant::new(PlantParams::default()).unwrap();
     c.bench_function("plant_step_0.1s_default_scenario", |b| {
         b.iter(|| {
@@ -39,9 +36,7 @@ fn bench_step(c: &mut Criterion) {
 
     // The outputs alone (what the glue calls after each step).
     let plant = Plant::new(PlantParams::default()).unwrap();
-    c.bench_function("plant_outputs", |b| {
-        b.iter(|| black_box(black_box(&plant).outputs()))
-    });
+    c.bench_function("plant_outputs", |b| b.iter(|| black_box(black_box(&plant).outputs())));
 }
 
 criterion_group!(benches, bench_step);

@@ -46,9 +46,7 @@ fn run_plant(p: PlantParams) -> (Drift, f64, u64) {
     for _ in 0..n {
         plant.step(COMM_STEP_S, &PlantCommand::default());
         let o = plant.outputs();
-        d.h_abs = d
-            .h_abs
-            .max((o.h_total_n_nms.norm() - h0.norm()).abs() / h0.norm());
+        d.h_abs = d.h_abs.max((o.h_total_n_nms.norm() - h0.norm()).abs() / h0.norm());
         d.h_vec = d.h_vec.max((o.h_total_n_nms - h0).norm() / h0.norm());
         d.e = d.e.max((o.e_kin_j - e0).abs() / e0);
         d.ortho = d.ortho.max(orthonormality_error(&o.a_bn));
@@ -61,20 +59,9 @@ fn run_method<const S: usize, const K: usize>(m: &ExplicitRk<S, K>, h: f64, omeg
     let p = torque_free(omega0);
     let mass = MassProperties::new(&p.inertia_b_kg_m2, p.rw_inertia_kg_m2);
     let env = EnvironmentModel::new(&p).unwrap().at(0.0);
-    let torques = ExternalTorques {
-        gravity_gradient: false,
-        residual_dipole_b_am2: None,
-    };
-    let u = HeldInputs {
-        torques: &torques,
-        m_applied_b_am2: Vector3::zeros(),
-        rw_torque_nm: 0.0,
-    };
-    let mut s = BodyState {
-        a_bn: p.a0_bn,
-        omega_bn_b_rad_s: omega0,
-        h_rw_nms: 0.0,
-    };
+    let torques = ExternalTorques { gravity_gradient: false, residual_dipole_b_am2: None };
+    let u = HeldInputs { torques: &torques, m_applied_b_am2: Vector3::zeros(), rw_torque_nm: 0.0 };
+    let mut s = BodyState { a_bn: p.a0_bn, omega_bn_b_rad_s: omega0, h_rw_nms: 0.0 };
     let (h0, e0) = (mass.momentum_n_nms(&s), mass.kinetic_energy_j(&s));
     let mut d = Drift::default();
     let n = (DURATION_S / h).round() as usize;
@@ -96,10 +83,7 @@ fn main() {
         ("near X (intermediate)", Vector3::new(w, 1e-3, 1e-3)),
         ("near Y (major)", Vector3::new(1e-3, w, 1e-3)),
         ("near Z (minor)", Vector3::new(1e-3, 1e-3, w)),
-        (
-            "fast tumble |ω| = 0.5 rad/s",
-            Vector3::new(1.0, 1.0, 1.0) * (0.5 / 3f64.sqrt()),
-        ),
+        ("fast tumble |ω| = 0.5 rad/s", Vector3::new(1.0, 1.0, 1.0) * (0.5 / 3f64.sqrt())),
     ];
     println!(
         "Plant (RK4, h_max_internal = {} s), torque-free, 0.1 s steps over {DURATION_S} s:",
@@ -117,38 +101,23 @@ fn main() {
         );
     }
     println!("\nSame case (default ω0), method and step compared (max relative drift over {DURATION_S} s):");
-    println!(
-        "{:24} {:>8} {:>10} {:>10} {:>10}",
-        "method", "h [s]", "|H| rel", "H_N rel", "E rel"
-    );
+    println!("{:24} {:>8} {:>10} {:>10} {:>10}", "method", "h [s]", "|H| rel", "H_N rel", "E rel");
     for h in [0.2, 0.1, 0.05] {
         let d = run_method(&RK6_BUTCHER, h, cases[0].1);
-        println!(
-            "{:24} {h:8} {:10.2e} {:10.2e} {:10.2e}",
-            RK6_BUTCHER.name, d.h_abs, d.h_vec, d.e
-        );
+        println!("{:24} {h:8} {:10.2e} {:10.2e} {:10.2e}", RK6_BUTCHER.name, d.h_abs, d.h_vec, d.e);
     }
     for h in [0.1, 0.05, 0.025, 0.0125] {
         let d = run_method(&RK4_CLASSIC, h, cases[0].1);
-        println!(
-            "{:24} {h:8} {:10.2e} {:10.2e} {:10.2e}",
-            RK4_CLASSIC.name, d.h_abs, d.h_vec, d.e
-        );
+        println!("{:24} {h:8} {:10.2e} {:10.2e} {:10.2e}", RK4_CLASSIC.name, d.h_abs, d.h_vec, d.e);
     }
 
     // Whole default scenario (all torques, tilted field) with a constant command: wall time.
     let mut plant = Plant::new(PlantParams::default()).unwrap();
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::new(12.0, -7.5, 3.0),
-        rw_torque_cmd_nm: 1e-3,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(12.0, -7.5, 3.0), rw_torque_cmd_nm: 1e-3 };
     let start = std::time::Instant::now();
     for _ in 0..(DURATION_S / COMM_STEP_S).round() as usize {
         plant.step(COMM_STEP_S, &cmd);
         std::hint::black_box(plant.outputs());
     }
-    println!(
-        "\nDefault scenario with torques, 170 300 steps + outputs: {:.3} s wall",
-        start.elapsed().as_secs_f64()
-    );
+    println!("\nDefault scenario with torques, 170 300 steps + outputs: {:.3} s wall", start.elapsed().as_secs_f64());
 }

@@ -11,13 +11,7 @@ use serde::{Deserialize, Serialize};
 /// see `PlantCommand::check`); this keeps a NaN from entering the state.
 #[inline]
 pub fn saturate_dipole_b_am2(m_cmd_b_am2: &Vector3<f64>, mtq_max_am2: f64) -> Vector3<f64> {
-    m_cmd_b_am2.map(|m| {
-        if m.is_finite() {
-            m.clamp(-mtq_max_am2, mtq_max_am2)
-        } else {
-            0.0
-        }
-    })
+    m_cmd_b_am2.map(|m| if m.is_finite() { m.clamp(-mtq_max_am2, mtq_max_am2) } else { 0.0 })
 }
 
 /// The wheel's limits: torque and momentum (the momentum limit is
@@ -80,19 +74,12 @@ mod tests {
     /// limit in the direction that would exceed it.
     #[test]
     fn wheel_torque_rules() {
-        let w = WheelLimits {
-            torque_max_nm: 26.5e-3,
-            h_limit_nms: 18.0,
-        };
+        let w = WheelLimits { torque_max_nm: 26.5e-3, h_limit_nms: 18.0 };
         assert_eq!(w.applied_torque_nm(1.0, 0.0), 26.5e-3);
         assert_eq!(w.applied_torque_nm(-1.0, 0.0), -26.5e-3);
         assert_eq!(w.applied_torque_nm(0.01, 5.0), 0.01);
         assert_eq!(w.applied_torque_nm(0.01, 18.0), 0.0);
-        assert_eq!(
-            w.applied_torque_nm(-0.01, 18.0),
-            -0.01,
-            "unloading from the limit is allowed"
-        );
+        assert_eq!(w.applied_torque_nm(-0.01, 18.0), -0.01, "unloading from the limit is allowed");
         assert_eq!(w.applied_torque_nm(-0.01, -18.0), 0.0);
         assert_eq!(w.applied_torque_nm(0.01, -18.0), 0.01);
         assert_eq!(w.applied_torque_nm(f64::NAN, 0.0), 0.0);

@@ -49,11 +49,7 @@ impl MassProperties {
     pub fn new(inertia_b_kg_m2: &Matrix3<f64>, rw_inertia_kg_m2: f64) -> Self {
         let j = 0.5 * (inertia_b_kg_m2 + inertia_b_kg_m2.transpose());
         let inv = j.try_inverse().expect("validated inertia is positive definite");
-        MassProperties {
-            inertia_b_kg_m2: j,
-            inertia_inv_b: 0.5 * (inv + inv.transpose()),
-            rw_inertia_kg_m2,
-        }
+        MassProperties { inertia_b_kg_m2: j, inertia_inv_b: 0.5 * (inv + inv.transpose()), rw_inertia_kg_m2 }
     }
 
     /// Total angular momentum in body axes, J ω + h_w ẑ [N m s].
@@ -91,9 +87,7 @@ pub struct HeldInputs<'a> {
 #[inline]
 pub fn derivative(mass: &MassProperties, s: &BodyState, env: &Environment, u: &HeldInputs) -> BodyState {
     let w = &s.omega_bn_b_rad_s;
-    let tau_ext = u
-        .torques
-        .total_b_nm(&mass.inertia_b_kg_m2, &s.a_bn, env, &u.m_applied_b_am2);
+    let tau_ext = u.torques.total_b_nm(&mass.inertia_b_kg_m2, &s.a_bn, env, &u.m_applied_b_am2);
     let mut rhs = tau_ext - w.cross(&mass.momentum_b_nms(s));
     rhs.z -= u.rw_torque_nm;
     // −[ω×] A, column by column: d(col_j)/dt = −ω × col_j.
@@ -102,11 +96,7 @@ pub fn derivative(mass: &MassProperties, s: &BodyState, env: &Environment, u: &H
     let c1 = a.column(1).into_owned();
     let c2 = a.column(2).into_owned();
     let a_dot = Matrix3::from_columns(&[c0.cross(w), c1.cross(w), c2.cross(w)]);
-    BodyState {
-        a_bn: a_dot,
-        omega_bn_b_rad_s: mass.inertia_inv_b * rhs,
-        h_rw_nms: u.rw_torque_nm,
-    }
+    BodyState { a_bn: a_dot, omega_bn_b_rad_s: mass.inertia_inv_b * rhs, h_rw_nms: u.rw_torque_nm }
 }
 
 /// An explicit Runge–Kutta method with `S` stages evaluated at `K` distinct times
@@ -134,25 +124,9 @@ pub const RK6_BUTCHER: ExplicitRk<7, 5> = ExplicitRk {
         [1.0 / 12.0, 1.0 / 3.0, -1.0 / 12.0, 0.0, 0.0, 0.0, 0.0],
         [-1.0 / 16.0, 9.0 / 8.0, -3.0 / 16.0, -3.0 / 8.0, 0.0, 0.0, 0.0],
         [0.0, 9.0 / 8.0, -3.0 / 8.0, -3.0 / 4.0, 1.0 / 2.0, 0.0, 0.0],
-        [
-            9.0 / 44.0,
-            -9.0 / 11.0,
-            63.0 / 44.0,
-            18.0 / 11.0,
-            0.0,
-            -16.0 / 11.0,
-            0.0,
-        ],
+        [9.0 / 44.0, -9.0 / 11.0, 63.0 / 44.0, 18.0 / 11.0, 0.0, -16.0 / 11.0, 0.0],
     ],
-    b: [
-        11.0 / 120.0,
-        0.0,
-        27.0 / 40.0,
-        27.0 / 40.0,
-        -4.0 / 15.0,
-        -4.0 / 15.0,
-        11.0 / 120.0,
-    ],
+    b: [11.0 / 120.0, 0.0, 27.0 / 40.0, 27.0 / 40.0, -4.0 / 15.0, -4.0 / 15.0, 11.0 / 120.0],
     nodes: [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0 / 2.0, 1.0],
     stage_node: [0, 1, 2, 1, 3, 3, 4],
 };
@@ -161,12 +135,7 @@ pub const RK6_BUTCHER: ExplicitRk<7, 5> = ExplicitRk {
 pub const RK4_CLASSIC: ExplicitRk<4, 3> = ExplicitRk {
     name: "classical RK4",
     order: 4,
-    a: [
-        [0.0; 4],
-        [0.5, 0.0, 0.0, 0.0],
-        [0.0, 0.5, 0.0, 0.0],
-        [0.0, 0.0, 1.0, 0.0],
-    ],
+    a: [[0.0; 4], [0.5, 0.0, 0.0, 0.0], [0.0, 0.5, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
     b: [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
     nodes: [0.0, 0.5, 1.0],
     stage_node: [0, 1, 1, 2],
@@ -251,13 +220,7 @@ impl BodyState {
 /// One classical RK4 step, written out (the plant's integrator; same result as
 /// `RK4_CLASSIC.step` to rounding). `envs` are the environments at t, t + h/2 and t + h.
 #[inline]
-pub fn rk4_step(
-    mass: &MassProperties,
-    s: &BodyState,
-    h_s: f64,
-    envs: &[&Environment; 3],
-    u: &HeldInputs,
-) -> BodyState {
+pub fn rk4_step(mass: &MassProperties, s: &BodyState, h_s: f64, envs: &[&Environment; 3], u: &HeldInputs) -> BodyState {
     let half = 0.5 * h_s;
     let k1 = derivative(mass, s, envs[0], u);
     let k2 = derivative(mass, &s.add_scaled(half, &k1), envs[1], u);
@@ -320,15 +283,9 @@ mod tests {
     fn derivative_obeys_eulers_law_and_the_energy_balance() {
         let (mass, env) = setup();
         let s = state();
-        let torques = ExternalTorques {
-            gravity_gradient: true,
-            residual_dipole_b_am2: Some(Vector3::new(0.05, 0.05, 0.1)),
-        };
-        let u = HeldInputs {
-            torques: &torques,
-            m_applied_b_am2: Vector3::new(20.0, -5.0, 3.0),
-            rw_torque_nm: 0.02,
-        };
+        let torques =
+            ExternalTorques { gravity_gradient: true, residual_dipole_b_am2: Some(Vector3::new(0.05, 0.05, 0.1)) };
+        let u = HeldInputs { torques: &torques, m_applied_b_am2: Vector3::new(20.0, -5.0, 3.0), rw_torque_nm: 0.02 };
         let d = derivative(&mass, &s, &env, &u);
         let h_b = mass.momentum_b_nms(&s);
         let mut h_b_dot = mass.inertia_b_kg_m2 * d.omega_bn_b_rad_s;
@@ -336,10 +293,7 @@ mod tests {
         let h_n_dot = d.a_bn.transpose() * h_b + s.a_bn.transpose() * h_b_dot;
         let tau = torques.total_b_nm(&mass.inertia_b_kg_m2, &s.a_bn, &env, &u.m_applied_b_am2);
         let want = s.a_bn.transpose() * tau;
-        assert!(
-            (h_n_dot - want).norm() < 1e-13 * (want.norm() + h_b.norm() * 0.1),
-            "{h_n_dot} vs {want}"
-        );
+        assert!((h_n_dot - want).norm() < 1e-13 * (want.norm() + h_b.norm() * 0.1), "{h_n_dot} vs {want}");
 
         let w = &s.omega_bn_b_rad_s;
         let e_dot = w.dot(&(mass.inertia_b_kg_m2 * d.omega_bn_b_rad_s))
@@ -349,10 +303,7 @@ mod tests {
         let big_omega = s.h_rw_nms / mass.rw_inertia_kg_m2;
         let tau_motor = mass.rw_inertia_kg_m2 * d.omega_bn_b_rad_s.z + u.rw_torque_nm;
         let want_e_dot = w.dot(&tau) + big_omega * tau_motor;
-        assert!(
-            (e_dot - want_e_dot).abs() < 1e-13 * (want_e_dot.abs() + 1e-3),
-            "{e_dot} vs {want_e_dot}"
-        );
+        assert!((e_dot - want_e_dot).abs() < 1e-13 * (want_e_dot.abs() + 1e-3), "{e_dot} vs {want_e_dot}");
     }
 
     /// Truth: the kinematics dA/dt = −[ω×]A (MISSION.md), written with adcs_core's skew.
@@ -360,15 +311,8 @@ mod tests {
     fn kinematics_match_the_skew_form() {
         let (mass, env) = setup();
         let s = state();
-        let torques = ExternalTorques {
-            gravity_gradient: false,
-            residual_dipole_b_am2: None,
-        };
-        let u = HeldInputs {
-            torques: &torques,
-            m_applied_b_am2: Vector3::zeros(),
-            rw_torque_nm: 0.0,
-        };
+        let torques = ExternalTorques { gravity_gradient: false, residual_dipole_b_am2: None };
+        let u = HeldInputs { torques: &torques, m_applied_b_am2: Vector3::zeros(), rw_torque_nm: 0.0 };
         let d = derivative(&mass, &s, &env, &u);
         let want = -adcs_core::attitude::skew(&s.omega_bn_b_rad_s) * s.a_bn;
         assert!((d.a_bn - want).norm() < 1e-16);
@@ -380,15 +324,8 @@ mod tests {
     #[test]
     fn convergence_orders() {
         let (mass, env) = setup();
-        let torques = ExternalTorques {
-            gravity_gradient: false,
-            residual_dipole_b_am2: None,
-        };
-        let u = HeldInputs {
-            torques: &torques,
-            m_applied_b_am2: Vector3::zeros(),
-            rw_torque_nm: 0.0,
-        };
+        let torques = ExternalTorques { gravity_gradient: false, residual_dipole_b_am2: None };
+        let u = HeldInputs { torques: &torques, m_applied_b_am2: Vector3::zeros(), rw_torque_nm: 0.0 };
         let mut s0 = state();
         s0.omega_bn_b_rad_s *= 10.0; // ~1.5 rad/s, so the truncation error dominates rounding
         fn run<const S: usize, const K: usize>(
@@ -407,9 +344,8 @@ mod tests {
             }
             s
         }
-        let err = |a: &BodyState, b: &BodyState| {
-            (a.omega_bn_b_rad_s - b.omega_bn_b_rad_s).norm() + (a.a_bn - b.a_bn).norm()
-        };
+        let err =
+            |a: &BodyState, b: &BodyState| (a.omega_bn_b_rad_s - b.omega_bn_b_rad_s).norm() + (a.a_bn - b.a_bn).norm();
         let (lo6, hi6) = (45.0, 90.0);
         let r6 = run(&RK6_BUTCHER, &mass, &s0, 0.1 / 16.0, &env, &u);
         let e1 = err(&run(&RK6_BUTCHER, &mass, &s0, 0.2, &env, &u), &r6);
@@ -428,15 +364,9 @@ mod tests {
         let (mass, env) = setup();
         let env2 = EnvironmentModel::new(&PlantParams::default()).unwrap().at(0.05);
         let env3 = EnvironmentModel::new(&PlantParams::default()).unwrap().at(0.1);
-        let torques = ExternalTorques {
-            gravity_gradient: true,
-            residual_dipole_b_am2: Some(Vector3::new(0.05, 0.05, 0.1)),
-        };
-        let u = HeldInputs {
-            torques: &torques,
-            m_applied_b_am2: Vector3::new(20.0, -5.0, 3.0),
-            rw_torque_nm: 0.02,
-        };
+        let torques =
+            ExternalTorques { gravity_gradient: true, residual_dipole_b_am2: Some(Vector3::new(0.05, 0.05, 0.1)) };
+        let u = HeldInputs { torques: &torques, m_applied_b_am2: Vector3::new(20.0, -5.0, 3.0), rw_torque_nm: 0.02 };
         let s = state();
         let a = rk4_step(&mass, &s, 0.1, &[&env, &env2, &env3], &u);
         let b = RK4_CLASSIC.step(&mass, &s, 0.1, &[&env, &env2, &env3], &u);

@@ -37,16 +37,9 @@ impl EnvironmentModel {
     /// The models of validated parameters (`None` only for an all-zero dipole, which
     /// validation refuses).
     pub fn new(params: &PlantParams) -> Option<Self> {
-        let field = DipoleField::new(
-            params.field_model,
-            params.field_g10_nt,
-            params.field_g11_nt,
-            params.field_h11_nt,
-        )?;
-        Some(EnvironmentModel {
-            orbit: KeplerOrbit::new(&params.orbit),
-            field,
-        })
+        let field =
+            DipoleField::new(params.field_model, params.field_g10_nt, params.field_g11_nt, params.field_h11_nt)?;
+        Some(EnvironmentModel { orbit: KeplerOrbit::new(&params.orbit), field })
     }
 
     /// The environment at `t_s`, Kepler's equation solved from a cold start.
@@ -171,10 +164,7 @@ pub(crate) mod tests {
                 let t = 1e5 * rng.uniform();
                 let want = analytic_dipole(aligned, &r, t);
                 let got = env.field.b_n(&r, t);
-                assert!(
-                    (got - want).norm() <= 1e-13 * want.norm(),
-                    "{model_kind:?} r = {r}, t = {t}"
-                );
+                assert!((got - want).norm() <= 1e-13 * want.norm(), "{model_kind:?} r = {r}, t = {t}");
             }
         }
     }

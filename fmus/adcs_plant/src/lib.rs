@@ -57,10 +57,7 @@ impl PlantCommand {
         if !self.rw_torque_cmd_nm.is_finite() {
             return Err(ParamError {
                 variable: "rw_torque_cmd".into(),
-                message: format!(
-                    "rw_torque_cmd = {} N m refused: must be finite",
-                    self.rw_torque_cmd_nm
-                ),
+                message: format!("rw_torque_cmd = {} N m refused: must be finite", self.rw_torque_cmd_nm),
             });
         }
         Ok(())
@@ -142,21 +139,14 @@ impl Plant {
         })?;
         let mut a0 = params.a0_bn;
         keep_orthonormal(&mut a0);
-        let state = BodyState {
-            a_bn: a0,
-            omega_bn_b_rad_s: params.omega0_bn_b_rad_s,
-            h_rw_nms: params.h_rw0_nms,
-        };
+        let state = BodyState { a_bn: a0, omega_bn_b_rad_s: params.omega0_bn_b_rad_s, h_rw_nms: params.h_rw0_nms };
         Ok(Plant {
             mass: MassProperties::new(&params.inertia_b_kg_m2, params.rw_inertia_kg_m2),
             torques: ExternalTorques {
                 gravity_gradient: params.gravity_gradient,
                 residual_dipole_b_am2: params.residual_dipole.then_some(params.m_res_b_am2),
             },
-            wheel: WheelLimits {
-                torque_max_nm: params.rw_torque_max_nm,
-                h_limit_nms: params.rw_h_limit_nms(),
-            },
+            wheel: WheelLimits { torque_max_nm: params.rw_torque_max_nm, h_limit_nms: params.rw_h_limit_nms() },
             t_s: t_start_s,
             state,
             env: env_model.at(t_start_s),
@@ -234,10 +224,7 @@ impl Plant {
     /// One internal step to `t_end`, split where the wheel reaches its momentum limit.
     fn advance_to(&mut self, t_end: f64, rw_cmd_nm: f64, needs_env: bool) {
         let tau = self.wheel.applied_torque_nm(rw_cmd_nm, self.state.h_rw_nms);
-        match self
-            .wheel
-            .time_to_limit_s(tau, self.state.h_rw_nms, t_end - self.t_s)
-        {
+        match self.wheel.time_to_limit_s(tau, self.state.h_rw_nms, t_end - self.t_s) {
             None => {
                 self.integrate_to(t_end, tau, needs_env);
                 // A hit within rounding of the step's end is not split: keep |h_w| ≤ limit.
@@ -264,11 +251,7 @@ impl Plant {
         if h <= 0.0 {
             return;
         }
-        let u = HeldInputs {
-            torques: &self.torques,
-            m_applied_b_am2: self.m_applied_b_am2,
-            rw_torque_nm,
-        };
+        let u = HeldInputs { torques: &self.torques, m_applied_b_am2: self.m_applied_b_am2, rw_torque_nm };
         let mut next = if needs_env {
             let start = self.env;
             let mid = self.env_model.at_near(self.t_s + 0.5 * h, &start);
@@ -292,9 +275,7 @@ impl Plant {
     pub fn outputs(&self) -> PlantOutputs {
         let s = &self.state;
         let env = &self.env;
-        let tq = self
-            .torques
-            .evaluate(&self.mass.inertia_b_kg_m2, &s.a_bn, env, &self.m_applied_b_am2);
+        let tq = self.torques.evaluate(&self.mass.inertia_b_kg_m2, &s.a_bn, env, &self.m_applied_b_am2);
         PlantOutputs {
             a_bn: s.a_bn,
             omega_bn_b_rad_s: s.omega_bn_b_rad_s,

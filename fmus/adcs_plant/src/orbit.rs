@@ -109,11 +109,7 @@ impl KeplerOrbit {
     /// Position and velocity at `t_s`, solving Kepler's equation from a cold start.
     pub fn state_at(&self, t_s: f64) -> OrbitState {
         let m = self.mean_anomaly_rad(t_s);
-        let guess = if self.e < 0.8 {
-            m + self.e * m.sin()
-        } else {
-            std::f64::consts::PI
-        };
+        let guess = if self.e < 0.8 { m + self.e * m.sin() } else { std::f64::consts::PI };
         let (ecc, s, c) = solve_kepler(m, self.e, guess);
         self.state_from_anomaly(ecc, s, c)
     }
@@ -141,13 +137,7 @@ impl KeplerOrbit {
         let r_n_m = self.a_m * (c - self.e) * self.p_hat_n + self.b_m * s * self.q_hat_n;
         let k = self.n_rad_s / (1.0 - self.e * c);
         let v_n_m_s = k * (-self.a_m * s * self.p_hat_n + self.b_m * c * self.q_hat_n);
-        OrbitState {
-            r_n_m,
-            v_n_m_s,
-            ecc_anomaly_rad: ecc,
-            sin_e: s,
-            cos_e: c,
-        }
+        OrbitState { r_n_m, v_n_m_s, ecc_anomaly_rad: ecc, sin_e: s, cos_e: c }
     }
 }
 
@@ -166,19 +156,11 @@ mod tests {
     fn orbit_closes_after_one_period() {
         for e in [0.0, 0.02, 0.5, 0.9] {
             // Perigee at 7000 km whatever e.
-            let el = OrbitElements {
-                a_m: 7.0e6 / (1.0 - e),
-                e,
-                ..default_orbit().0
-            };
+            let el = OrbitElements { a_m: 7.0e6 / (1.0 - e), e, ..default_orbit().0 };
             let orbit = KeplerOrbit::new(&el);
             let t = orbit.period_s();
             let (s0, s1) = (orbit.state_at(0.0), orbit.state_at(t));
-            assert!(
-                (s0.r_n_m - s1.r_n_m).norm() < 1.0,
-                "e = {e}: {}",
-                (s0.r_n_m - s1.r_n_m).norm()
-            );
+            assert!((s0.r_n_m - s1.r_n_m).norm() < 1.0, "e = {e}: {}", (s0.r_n_m - s1.r_n_m).norm());
             assert!((s0.v_n_m_s - s1.v_n_m_s).norm() < 1e-3);
             // Also after 3 orbits (the mission length).
             assert!((s0.r_n_m - orbit.state_at(3.0 * t).r_n_m).norm() < 1.0);
@@ -229,14 +211,7 @@ mod tests {
     /// written here; over one orbit it agrees with the Kepler solution within 1 mm.
     #[test]
     fn agrees_with_numerical_two_body_integration() {
-        let el = OrbitElements {
-            a_m: 7.2e6,
-            e: 0.1,
-            i_rad: 1.1,
-            raan_rad: 0.4,
-            argp_rad: 2.0,
-            nu0_rad: 0.7,
-        };
+        let el = OrbitElements { a_m: 7.2e6, e: 0.1, i_rad: 1.1, raan_rad: 0.4, argp_rad: 2.0, nu0_rad: 0.7 };
         let orbit = KeplerOrbit::new(&el);
         let s0 = orbit.state_at(0.0);
         let acc = |r: &Vector3<f64>| -MU_EARTH_M3_S2 * r / r.norm().powi(3);
@@ -262,13 +237,7 @@ mod tests {
     fn warm_start_equals_cold_start() {
         let (_, orbit) = default_orbit();
         let t_wrap = orbit.period_s();
-        for &(t0, dt) in &[
-            (100.0, 0.05),
-            (t_wrap - 0.03, 0.05),
-            (t_wrap - 1.0, 3.0),
-            (10.0, 300.0),
-            (10.0, 600.0),
-        ] {
+        for &(t0, dt) in &[(100.0, 0.05), (t_wrap - 0.03, 0.05), (t_wrap - 1.0, 3.0), (10.0, 300.0), (10.0, 600.0)] {
             let near = orbit.state_at(t0);
             let warm = orbit.state_near(t0 + dt, &near, t0);
             let cold = orbit.state_at(t0 + dt);
@@ -284,11 +253,7 @@ mod tests {
         for &e in &[0.0, 0.02, 0.3, 0.7, 0.9, 0.99] {
             for k in 0..400 {
                 let m = k as f64 * TAU / 400.0;
-                let guess = if e < 0.8 {
-                    m + e * m.sin()
-                } else {
-                    std::f64::consts::PI
-                };
+                let guess = if e < 0.8 { m + e * m.sin() } else { std::f64::consts::PI };
                 let (ecc, s, c) = solve_kepler(m, e, guess);
                 assert!((ecc - e * ecc.sin() - m).abs() < 1e-14, "e = {e}, M = {m}");
                 assert!((s - ecc.sin()).abs() < 1e-15 && (c - ecc.cos()).abs() < 1e-15);

@@ -124,10 +124,7 @@ pub struct ParamError {
 
 impl ParamError {
     fn new(variable: &str, message: String) -> Self {
-        ParamError {
-            variable: variable.to_string(),
-            message,
-        }
+        ParamError { variable: variable.to_string(), message }
     }
 }
 
@@ -163,11 +160,7 @@ fn check_finite_mat(variable: &str, m: &Matrix3<f64>, unit: &str) -> Result<(), 
             if !x.is_finite() {
                 return Err(ParamError::new(
                     variable,
-                    format!(
-                        "{variable}[{},{}] = {x}{unit} refused: every entry must be finite",
-                        i + 1,
-                        j + 1
-                    ),
+                    format!("{variable}[{},{}] = {x}{unit} refused: every entry must be finite", i + 1, j + 1),
                 ));
             }
         }
@@ -179,10 +172,7 @@ fn check_finite(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     if x.is_finite() {
         Ok(())
     } else {
-        Err(ParamError::new(
-            variable,
-            format!("{variable} = {x} {unit} refused: must be finite"),
-        ))
+        Err(ParamError::new(variable, format!("{variable} = {x} {unit} refused: must be finite")))
     }
 }
 
@@ -190,10 +180,7 @@ fn check_positive(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> 
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(ParamError::new(
-            variable,
-            format!("{variable} = {x} {unit} refused: must be a finite value > 0"),
-        ))
+        Err(ParamError::new(variable, format!("{variable} = {x} {unit} refused: must be a finite value > 0")))
     }
 }
 
@@ -262,19 +249,13 @@ pub fn validate_orbit(o: &OrbitElements) -> Result<(), ParamError> {
     if o.a_m <= 0.0 {
         return Err(ParamError::new(
             "orbit_a",
-            format!(
-                "orbit_a = {} m refused: the semi-major axis of a closed orbit must be > 0",
-                o.a_m
-            ),
+            format!("orbit_a = {} m refused: the semi-major axis of a closed orbit must be > 0", o.a_m),
         ));
     }
     if !(0.0..1.0).contains(&o.e) {
         return Err(ParamError::new(
             "orbit_e",
-            format!(
-                "orbit_e = {} refused: the eccentricity of a closed orbit must be in [0, 1)",
-                o.e
-            ),
+            format!("orbit_e = {} refused: the eccentricity of a closed orbit must be in [0, 1)", o.e),
         ));
     }
     if o.a_m <= R_EARTH_M {
@@ -339,8 +320,7 @@ pub fn validate_attitude(a: &Matrix3<f64>) -> Result<(), ParamError> {
 impl PlantParams {
     /// The wheel momentum limit: min(rw_h_max, rw_inertia · rw_speed_max) [N m s].
     pub fn rw_h_limit_nms(&self) -> f64 {
-        self.rw_h_max_nms
-            .min(self.rw_inertia_kg_m2 * self.rw_speed_max_rad_s)
+        self.rw_h_max_nms.min(self.rw_inertia_kg_m2 * self.rw_speed_max_rad_s)
     }
 
     /// Checks every parameter; the first refusal found is returned.
@@ -423,12 +403,7 @@ mod tests {
 
     #[test]
     fn orbit_refusals() {
-        for (e, var) in [
-            (-0.1, "orbit_e"),
-            (1.0, "orbit_e"),
-            (1.5, "orbit_e"),
-            (f64::NAN, "orbit_e"),
-        ] {
+        for (e, var) in [(-0.1, "orbit_e"), (1.0, "orbit_e"), (1.5, "orbit_e"), (f64::NAN, "orbit_e")] {
             let mut p = PlantParams::default();
             p.orbit.e = e;
             assert_eq!(refused(&p).variable, var, "e = {e}");
@@ -453,10 +428,7 @@ mod tests {
         p.inertia_b_kg_m2[(0, 1)] = 0.5;
         let err = refused(&p);
         assert_eq!(err.variable, "J");
-        assert!(
-            err.message.contains("not symmetric") && err.message.contains("J[1,2] = 0.5"),
-            "{err}"
-        );
+        assert!(err.message.contains("not symmetric") && err.message.contains("J[1,2] = 0.5"), "{err}");
         // A symmetric product of inertia is fine.
         p.inertia_b_kg_m2[(1, 0)] = 0.5;
         p.validate().unwrap();

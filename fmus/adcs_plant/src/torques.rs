@@ -91,8 +91,7 @@ impl ExternalTorques {
         env: &Environment,
         m_applied_b_am2: &Vector3<f64>,
     ) -> Vector3<f64> {
-        self.evaluate(inertia_b_kg_m2, a_bn, env, m_applied_b_am2)
-            .total_b_nm()
+        self.evaluate(inertia_b_kg_m2, a_bn, env, m_applied_b_am2).total_b_nm()
     }
 }
 
@@ -137,14 +136,7 @@ mod tests {
     fn gravity_gradient_zero_along_principal_axes() {
         let j = default_inertia();
         let k = 3.0 * MU_EARTH_M3_S2 / 7.0e6_f64.powi(3);
-        for axis in [
-            Vector3::x(),
-            Vector3::y(),
-            Vector3::z(),
-            -Vector3::x(),
-            -Vector3::y(),
-            -Vector3::z(),
-        ] {
+        for axis in [Vector3::x(), Vector3::y(), Vector3::z(), -Vector3::x(), -Vector3::y(), -Vector3::z()] {
             assert_eq!(gravity_gradient_b_nm(k, &axis, &j), Vector3::zeros());
         }
     }
@@ -159,25 +151,13 @@ mod tests {
         let k = 3.0 * MU_EARTH_M3_S2 / 6878.0e3_f64.powi(3);
         let s = std::f64::consts::FRAC_1_SQRT_2;
         let cases = [
-            (
-                Vector3::new(s, s, 0.0),
-                Vector3::new(0.0, 0.0, 0.5 * k * (jy - jx)),
-            ),
-            (
-                Vector3::new(s, 0.0, s),
-                Vector3::new(0.0, 0.5 * k * (jx - jz), 0.0),
-            ),
-            (
-                Vector3::new(0.0, s, s),
-                Vector3::new(0.5 * k * (jz - jy), 0.0, 0.0),
-            ),
+            (Vector3::new(s, s, 0.0), Vector3::new(0.0, 0.0, 0.5 * k * (jy - jx))),
+            (Vector3::new(s, 0.0, s), Vector3::new(0.0, 0.5 * k * (jx - jz), 0.0)),
+            (Vector3::new(0.0, s, s), Vector3::new(0.5 * k * (jz - jy), 0.0, 0.0)),
         ];
         for (r_hat, want) in cases {
             let got = gravity_gradient_b_nm(k, &r_hat, &j);
-            assert!(
-                (got - want).norm() <= 1e-13 * want.norm(),
-                "r̂ = {r_hat}: {got} vs {want}"
-            );
+            assert!((got - want).norm() <= 1e-13 * want.norm(), "r̂ = {r_hat}: {got} vs {want}");
         }
         // Hand value: [1,1,0]/√2 at 6878 km, Jy − Jx = 18.58 kg m²: ½ · 3.67513e-6 · 18.58 = 3.4142e-5 N m.
         assert!((cases[0].1.z - 3.4142e-5).abs() < 1e-9);
@@ -199,11 +179,8 @@ mod tests {
             let r_b = rng.unit_vector();
             let got = gravity_gradient_b_nm(k, &r_b, &j);
             let p = rot * r_b; // principal-frame components
-            let want_p = k * Vector3::new(
-                p.y * p.z * (jp.z - jp.y),
-                p.z * p.x * (jp.x - jp.z),
-                p.x * p.y * (jp.y - jp.x),
-            );
+            let want_p =
+                k * Vector3::new(p.y * p.z * (jp.z - jp.y), p.z * p.x * (jp.x - jp.z), p.x * p.y * (jp.y - jp.x));
             let want = rot.transpose() * want_p;
             let rel = (got - want).norm() / want.norm().max(1e-300);
             worst = worst.max(rel);
@@ -214,24 +191,13 @@ mod tests {
     /// Truth: switched-off torques are zero; a zero dipole never reads the field.
     #[test]
     fn switches() {
-        let env = crate::environment::EnvironmentModel::new(&crate::params::PlantParams::default())
-            .unwrap()
-            .at(123.0);
+        let env = crate::environment::EnvironmentModel::new(&crate::params::PlantParams::default()).unwrap().at(123.0);
         let j = default_inertia();
         let a = adcs_core::attitude::dcm_from_rotation_vector(&Vector3::new(0.4, 0.2, -0.9));
-        let off = ExternalTorques {
-            gravity_gradient: false,
-            residual_dipole_b_am2: None,
-        };
+        let off = ExternalTorques { gravity_gradient: false, residual_dipole_b_am2: None };
         assert!(!off.needs_environment(&Vector3::zeros()));
-        assert_eq!(
-            off.evaluate(&j, &a, &env, &Vector3::zeros()),
-            TorqueBreakdown::default()
-        );
-        let on = ExternalTorques {
-            gravity_gradient: true,
-            residual_dipole_b_am2: Some(Vector3::new(0.05, 0.05, 0.1)),
-        };
+        assert_eq!(off.evaluate(&j, &a, &env, &Vector3::zeros()), TorqueBreakdown::default());
+        let on = ExternalTorques { gravity_gradient: true, residual_dipole_b_am2: Some(Vector3::new(0.05, 0.05, 0.1)) };
         let m = Vector3::new(1.0, -2.0, 3.0);
         let t = on.evaluate(&j, &a, &env, &m);
         let b_b = a * env.b_n_t;

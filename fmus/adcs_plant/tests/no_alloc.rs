@@ -16,10 +16,7 @@ fn step_and_outputs_do_not_allocate() {
     let mut p = PlantParams::default();
     p.h_rw0_nms = 17.9; // include the wheel-limit split
     let mut plant = Plant::new(p).unwrap();
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::new(40.0, -3.0, 2.0),
-        rw_torque_cmd_nm: 0.02,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(40.0, -3.0, 2.0), rw_torque_cmd_nm: 0.02 };
     let before = allocations_on_this_thread();
     let mut sink = 0.0;
     for k in 0..10_000 {

@@ -40,23 +40,14 @@ fn run_torque_free(omega0: Vector3<f64>) -> Drift {
     let mut plant = Plant::new(torque_free(omega0)).unwrap();
     let o0 = plant.outputs();
     let (h0, e0) = (o0.h_total_n_nms, o0.e_kin_j);
-    let mut d = Drift {
-        h_abs: 0.0,
-        h_vec: 0.0,
-        e: 0.0,
-    };
+    let mut d = Drift { h_abs: 0.0, h_vec: 0.0, e: 0.0 };
     for k in 0..steps(THREE_ORBITS_S, COMM_STEP_S) {
         plant.step(COMM_STEP_S, &PlantCommand::default());
         let o = plant.outputs();
         let ortho = orthonormality_error(&o.a_bn);
         let det = (o.a_bn.determinant() - 1.0).abs();
-        assert!(
-            ortho < DCM_TOL && det < DCM_TOL,
-            "step {k}: ‖AAᵀ−I‖ = {ortho:e}, |det−1| = {det:e}"
-        );
-        d.h_abs = d
-            .h_abs
-            .max((o.h_total_n_nms.norm() - h0.norm()).abs() / h0.norm());
+        assert!(ortho < DCM_TOL && det < DCM_TOL, "step {k}: ‖AAᵀ−I‖ = {ortho:e}, |det−1| = {det:e}");
+        d.h_abs = d.h_abs.max((o.h_total_n_nms.norm() - h0.norm()).abs() / h0.norm());
         d.h_vec = d.h_vec.max((o.h_total_n_nms - h0).norm() / h0.norm());
         d.e = d.e.max((o.e_kin_j - e0).abs() / e0);
     }
@@ -69,12 +60,7 @@ fn run_torque_free(omega0: Vector3<f64>) -> Drift {
 #[test]
 fn torque_free_conserves_momentum_energy_and_dcm_over_three_orbits() {
     let d = run_torque_free(Vector3::new(0.08, 0.08, 0.08));
-    assert!(
-        d.h_abs < DRIFT_TOL && d.e < DRIFT_TOL,
-        "|H| {:e}, E {:e}",
-        d.h_abs,
-        d.e
-    );
+    assert!(d.h_abs < DRIFT_TOL && d.e < DRIFT_TOL, "|H| {:e}, E {:e}", d.h_abs, d.e);
     assert!(d.h_vec < DRIFT_TOL, "H_N {:e}", d.h_vec);
 }
 
@@ -82,11 +68,9 @@ fn torque_free_conserves_momentum_energy_and_dcm_over_three_orbits() {
 #[test]
 fn torque_free_conservation_near_each_principal_axis() {
     let w = 0.08 * 3f64.sqrt();
-    for (axis, omega0) in [
-        ("X", Vector3::new(w, 1e-3, 1e-3)),
-        ("Y", Vector3::new(1e-3, w, 1e-3)),
-        ("Z", Vector3::new(1e-3, 1e-3, w)),
-    ] {
+    for (axis, omega0) in
+        [("X", Vector3::new(w, 1e-3, 1e-3)), ("Y", Vector3::new(1e-3, w, 1e-3)), ("Z", Vector3::new(1e-3, 1e-3, w))]
+    {
         let d = run_torque_free(omega0);
         assert!(
             d.h_abs < DRIFT_TOL && d.e < DRIFT_TOL && d.h_vec < DRIFT_TOL,
@@ -111,10 +95,7 @@ fn spin_deviation(axis: Vector3<f64>, duration_s: f64, sample_at_s: &[f64]) -> (
         plant.step(COMM_STEP_S, &PlantCommand::default());
         let a = angle(&plant.outputs());
         worst = worst.max(a);
-        if sample_at_s
-            .iter()
-            .any(|&t| (t - k as f64 * COMM_STEP_S).abs() < 1e-6)
-        {
+        if sample_at_s.iter().any(|&t| (t - k as f64 * COMM_STEP_S).abs() < 1e-6) {
             samples.push(a);
         }
     }
@@ -133,10 +114,7 @@ fn spin_stable_about_major_and_minor_axes_unstable_about_intermediate() {
     let (y0, y_worst, _) = spin_deviation(Vector3::y(), THREE_ORBITS_S, &[]);
     assert!(y_worst < 3.0 * y0, "Y: initial {y0:e}, worst {y_worst:e}");
     let (z0, z_worst, _) = spin_deviation(Vector3::z(), THREE_ORBITS_S, &[]);
-    assert!(
-        z_worst < 100.0 * z0 && z_worst < 0.02,
-        "Z: initial {z0:e}, worst {z_worst:e}"
-    );
+    assert!(z_worst < 100.0 * z0 && z_worst < 0.02, "Z: initial {z0:e}, worst {z_worst:e}");
     let (x0, x_worst, samples) = spin_deviation(Vector3::x(), THREE_ORBITS_S, &[1000.0, 3000.0]);
     assert!(x_worst > 1.0, "X: initial {x0:e}, worst {x_worst:e}");
     // e^(6.1e-4 · 2000) = 3.4: the deviation grows between the samples.
@@ -213,24 +191,12 @@ impl ReferenceModel {
         let e = Vector3::new(s.q[0], s.q[1], s.q[2]);
         let e_dot = 0.5 * (s.q[3] * s.w - s.w.cross(&e));
         let q_dot = Vector4::new(e_dot.x, e_dot.y, e_dot.z, -0.5 * s.w.dot(&e));
-        Reference {
-            q: q_dot,
-            w: w_dot,
-            h: self.rw_torque,
-            r: s.v,
-            v: -MU_EARTH_M3_S2 * s.r / rn.powi(3),
-        }
+        Reference { q: q_dot, w: w_dot, h: self.rw_torque, r: s.v, v: -MU_EARTH_M3_S2 * s.r / rn.powi(3) }
     }
 }
 
 /// Runs the independent model for `duration` s at RK4 step `h`; returns the final state.
-fn run_reference(
-    p: &PlantParams,
-    m_applied: Vector3<f64>,
-    rw_torque: f64,
-    duration: f64,
-    h: f64,
-) -> Reference {
+fn run_reference(p: &PlantParams, m_applied: Vector3<f64>, rw_torque: f64, duration: f64, h: f64) -> Reference {
     let (g10, g11, h11) = (p.field_g10_nt, p.field_g11_nt, p.field_h11_nt);
     let b0_nt = (g10 * g10 + g11 * g11 + h11 * h11).sqrt();
     let model = ReferenceModel {
@@ -257,11 +223,7 @@ fn run_reference(
         let k2 = model.rate(t + 0.5 * h, &s.add(0.5 * h, &k1));
         let k3 = model.rate(t + 0.5 * h, &s.add(0.5 * h, &k2));
         let k4 = model.rate(t + h, &s.add(h, &k3));
-        s = s
-            .add(h / 6.0, &k1)
-            .add(h / 3.0, &k2)
-            .add(h / 3.0, &k3)
-            .add(h / 6.0, &k4);
+        s = s.add(h / 6.0, &k1).add(h / 3.0, &k2).add(h / 3.0, &k3).add(h / 6.0, &k4);
         s.q /= s.q.norm();
         t = k as f64 * h;
     }
@@ -281,10 +243,7 @@ fn run_reference(
 #[test]
 fn agrees_with_an_independent_quaternion_integration() {
     let p = PlantParams::default();
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::new(40.0, -10.0, 5.0),
-        rw_torque_cmd_nm: 0.02,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(40.0, -10.0, 5.0), rw_torque_cmd_nm: 0.02 };
     let duration = 600.0;
     let reference = run_reference(&p, Vector3::new(30.0, -10.0, 5.0), 0.02, duration, 0.005); // 40 saturates at 30
     for (h_max, angle_tol, rate_tol) in [(0.1, 1e-6, 2e-8), (0.01, 1e-9, 5e-11)] {
@@ -300,10 +259,7 @@ fn agrees_with_an_independent_quaternion_integration() {
         let dh = (o.h_rw_nms - reference.h).abs();
         let dr = (o.r_n_m - reference.r).norm();
         println!("h_max {h_max} s, after {duration} s: angle {angle:e} rad, ω {dw:e} rad/s, h_w {dh:e}, r {dr:e} m");
-        assert!(
-            angle < angle_tol,
-            "h_max {h_max}: attitude differs by {angle:e} rad"
-        );
+        assert!(angle < angle_tol, "h_max {h_max}: attitude differs by {angle:e} rad");
         assert!(dw < rate_tol, "h_max {h_max}: rate differs by {dw:e} rad/s");
         assert!(dh < 1e-10, "wheel differs by {dh:e} N m s");
         assert!(dr < 1e-3, "position differs by {dr:e} m");
@@ -336,10 +292,7 @@ fn orbit_closes_and_initial_outputs_are_consistent() {
     assert!(o0.tau_res_b_nm.norm() > 0.0 && o0.tau_mtq_b_nm == Vector3::zeros());
 
     let period = plant.orbit_period_s();
-    assert!(
-        (period - 5676.8).abs() < 0.1,
-        "T = {period} (MISSION.md: 5676.8 s)"
-    );
+    assert!((period - 5676.8).abs() < 0.1, "T = {period} (MISSION.md: 5676.8 s)");
     let n = (period / COMM_STEP_S).floor() as usize;
     for _ in 0..n {
         plant.step(COMM_STEP_S, &PlantCommand::default());
@@ -395,10 +348,7 @@ fn a_start_time_puts_the_orbit_and_the_earth_where_they_are_then() {
 #[test]
 fn torque_outputs_follow_the_formulas() {
     let mut plant = Plant::new(PlantParams::default()).unwrap();
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::new(-50.0, 3.0, 12.0),
-        rw_torque_cmd_nm: 0.0,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(-50.0, 3.0, 12.0), rw_torque_cmd_nm: 0.0 };
     for _ in 0..77 {
         plant.step(COMM_STEP_S, &cmd);
     }
@@ -428,10 +378,7 @@ fn torque_outputs_follow_the_formulas() {
 fn wheel_momentum_exchange_conserves_total_momentum() {
     let mut plant = Plant::new(torque_free(Vector3::new(0.01, -0.02, 0.03))).unwrap();
     let h0 = plant.outputs().h_total_n_nms;
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::zeros(),
-        rw_torque_cmd_nm: 0.02,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::zeros(), rw_torque_cmd_nm: 0.02 };
     let mut worst: f64 = 0.0;
     for _ in 0..steps(300.0, COMM_STEP_S) {
         plant.step(COMM_STEP_S, &cmd);
@@ -453,10 +400,7 @@ fn p_zz() -> f64 {
 #[test]
 fn wheel_torque_is_clamped() {
     let mut plant = Plant::new(torque_free(Vector3::zeros())).unwrap();
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::zeros(),
-        rw_torque_cmd_nm: -1.0,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::zeros(), rw_torque_cmd_nm: -1.0 };
     for _ in 0..100 {
         plant.step(COMM_STEP_S, &cmd);
     }
@@ -475,10 +419,7 @@ fn wheel_stops_at_its_momentum_limit_and_can_unload() {
     let limit = p.rw_h_limit_nms();
     let mut plant = Plant::new(p).unwrap();
     let h0 = plant.outputs().h_total_n_nms;
-    let push = PlantCommand {
-        m_cmd_b_am2: Vector3::zeros(),
-        rw_torque_cmd_nm: 0.05,
-    };
+    let push = PlantCommand { m_cmd_b_am2: Vector3::zeros(), rw_torque_cmd_nm: 0.05 };
     for _ in 0..100 {
         plant.step(COMM_STEP_S, &push);
         assert!(plant.outputs().h_rw_nms <= limit);
@@ -488,10 +429,7 @@ fn wheel_stops_at_its_momentum_limit_and_can_unload() {
     assert_eq!(o.rw_torque_applied_nm, 0.0);
     assert!((o.h_total_n_nms - h0).norm() < 1e-12 * h0.norm());
     // Reached after (17.99923 − 17.9)/0.0265 = 3.74 s; the body took exactly that momentum.
-    let pull = PlantCommand {
-        m_cmd_b_am2: Vector3::zeros(),
-        rw_torque_cmd_nm: -0.01,
-    };
+    let pull = PlantCommand { m_cmd_b_am2: Vector3::zeros(), rw_torque_cmd_nm: -0.01 };
     plant.step(1.0, &pull);
     let o = plant.outputs();
     assert_eq!(o.rw_torque_applied_nm, -0.01);
@@ -506,10 +444,7 @@ fn wheel_speed_limit_binds_when_lower() {
     let limit = p.rw_inertia_kg_m2 * p.rw_speed_max_rad_s;
     let mut plant = Plant::new(p).unwrap();
     assert_eq!(plant.rw_h_limit_nms(), limit);
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::zeros(),
-        rw_torque_cmd_nm: -1.0,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::zeros(), rw_torque_cmd_nm: -1.0 };
     plant.step(400.0, &cmd); // 0.0265 · 400 = 10.6 > 9.0
     assert_eq!(plant.outputs().h_rw_nms, -limit);
 }
@@ -530,10 +465,7 @@ fn any_step_size_works() {
     assert_eq!(plant.substep_count(0.0537), 1);
     assert_eq!(plant.substep_count(1e-16), 1);
 
-    let cmd = PlantCommand {
-        m_cmd_b_am2: Vector3::new(5.0, -3.0, 1.0),
-        rw_torque_cmd_nm: 0.001,
-    };
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(5.0, -3.0, 1.0), rw_torque_cmd_nm: 0.001 };
     let mut fine = plant.clone();
     let mut coarse = plant.clone();
     for _ in 0..30 {
@@ -609,12 +541,7 @@ fn serde_round_trip_continues_bit_identically() {
     let mut restored: Plant = postcard::from_bytes(&bytes).unwrap();
     assert_eq!(postcard::to_stdvec(&restored).unwrap(), bytes);
     let mut cloned = plant.clone();
-    for (k, h) in [0.1, 0.0537, 3.0, 1e-16, 0.1, 7.3, 0.1]
-        .iter()
-        .cycle()
-        .take(300)
-        .enumerate()
-    {
+    for (k, h) in [0.1, 0.0537, 3.0, 1e-16, 0.1, 7.3, 0.1].iter().cycle().take(300).enumerate() {
         plant.step(*h, &cmd(k));
         restored.step(*h, &cmd(k));
         cloned.step(*h, &cmd(k));
@@ -631,10 +558,7 @@ fn two_runs_are_identical() {
     let run = || {
         let mut plant = Plant::new(PlantParams::default()).unwrap();
         for k in 0..2000 {
-            let cmd = PlantCommand {
-                m_cmd_b_am2: Vector3::new(k as f64 % 7.0, -3.0, 2.0),
-                rw_torque_cmd_nm: 1e-3,
-            };
+            let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(k as f64 % 7.0, -3.0, 2.0), rw_torque_cmd_nm: 1e-3 };
             plant.step(COMM_STEP_S, &cmd);
         }
         bits(&plant.outputs())
@@ -663,12 +587,8 @@ fn new_refuses_invalid_parameters() {
     type Mutation = fn(&mut PlantParams);
     let cases: [(&str, Mutation); 10] = [
         ("J", |p| p.inertia_b_kg_m2[(1, 2)] = 3.0),
-        ("J", |p| {
-            p.inertia_b_kg_m2 = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, -3.0))
-        }),
-        ("J", |p| {
-            p.inertia_b_kg_m2 = Matrix3::from_diagonal(&Vector3::new(10.0, 10.0, 25.0))
-        }),
+        ("J", |p| p.inertia_b_kg_m2 = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, -3.0))),
+        ("J", |p| p.inertia_b_kg_m2 = Matrix3::from_diagonal(&Vector3::new(10.0, 10.0, 25.0))),
         ("A0_BN", |p| p.a0_bn = 1.01 * Matrix3::identity()),
         ("A0_BN", |p| p.a0_bn = -Matrix3::identity()),
         ("mtq_max", |p| p.mtq_max_am2 = -30.0),
@@ -712,15 +632,9 @@ fn aligned_field_model_is_selectable() {
 /// Truth: a non-finite command is reported by `check` and applies nothing.
 #[test]
 fn non_finite_commands() {
-    let bad = PlantCommand {
-        m_cmd_b_am2: Vector3::new(1.0, f64::NAN, 0.0),
-        rw_torque_cmd_nm: f64::INFINITY,
-    };
+    let bad = PlantCommand { m_cmd_b_am2: Vector3::new(1.0, f64::NAN, 0.0), rw_torque_cmd_nm: f64::INFINITY };
     assert_eq!(bad.check().unwrap_err().variable, "m_cmd");
-    let bad_rw = PlantCommand {
-        m_cmd_b_am2: Vector3::zeros(),
-        rw_torque_cmd_nm: f64::NAN,
-    };
+    let bad_rw = PlantCommand { m_cmd_b_am2: Vector3::zeros(), rw_torque_cmd_nm: f64::NAN };
     assert_eq!(bad_rw.check().unwrap_err().variable, "rw_torque_cmd");
     let mut plant = Plant::new(PlantParams::default()).unwrap();
     plant.step(COMM_STEP_S, &bad);

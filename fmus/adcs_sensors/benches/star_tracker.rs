@@ -6,10 +6,10 @@ use adcs_core::quaternion::Quat;
 use adcs_sensors::star_tracker::Selection;
 use adcs_sensors::{Catalogue, MagParams, Sensors, StarTracker, StarTrackerParams};
 use criterion::{criterion_group, criterion_main, Criterion};
-use std::hint::black_box;
 use nalgebra::{Matrix3, Vector3, Vector4};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
 use std::sync::Arc;
 
 fn attitudes(n: usize) -> Vec<Matrix3<f64>> {

@@ -147,7 +147,14 @@ impl Catalogue {
             return Err(format!("star id {} appears twice", w[0].id));
         }
         let index = SkyIndex::build(&stars);
-        Ok(Catalogue { fingerprint: fingerprint(&stars), stars, index, vmag_limit, epoch_jyear, source: source.to_string() })
+        Ok(Catalogue {
+            fingerprint: fingerprint(&stars),
+            stars,
+            index,
+            vmag_limit,
+            epoch_jyear,
+            source: source.to_string(),
+        })
     }
 
     /// The committed Hipparcos extract (`data/hipparcos_v6p5.csv`, compiled in), parsed.
@@ -792,7 +799,12 @@ mod tests {
         let mut entries: Vec<CatalogueEntry> = cat
             .stars()
             .iter()
-            .map(|s| CatalogueEntry { id: s.id, ra_rad: (s.ra_rad + 1.0) % std::f64::consts::TAU, dec_rad: -s.dec_rad, vmag: s.vmag })
+            .map(|s| CatalogueEntry {
+                id: s.id,
+                ra_rad: (s.ra_rad + 1.0) % std::f64::consts::TAU,
+                dec_rad: -s.dec_rad,
+                vmag: s.vmag,
+            })
             .collect();
         entries.sort_by_key(|e| e.id);
         let other = Catalogue::new(entries, cat.vmag_limit(), 2000.0, "moved").unwrap();

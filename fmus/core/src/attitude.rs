@@ -32,9 +32,7 @@ pub fn orthonormalise_step(a: &Matrix3<f64>) -> Matrix3<f64> {
 
 /// Whether `a` is a proper rotation within `tol` (Frobenius norm of `AAᵀ − I`, and |det − 1|).
 pub fn is_rotation(a: &Matrix3<f64>, tol: f64) -> bool {
-    a.iter().all(|x| x.is_finite())
-        && orthonormality_error(a) <= tol
-        && (a.determinant() - 1.0).abs() <= tol
+    a.iter().all(|x| x.is_finite()) && orthonormality_error(a) <= tol && (a.determinant() - 1.0).abs() <= tol
 }
 
 /// Principal rotation angle of `A1 A2ᵀ` [rad], robust near 0 and π:
@@ -54,11 +52,7 @@ pub fn principal_angle_of(a: &Matrix3<f64>) -> f64 {
 /// Small-angle error vector θ of an error DCM `A_err ≈ I − [θ×]` [rad]:
 /// θ = ½ (A₂₃ − A₃₂, A₃₁ − A₁₃, A₁₂ − A₂₁).
 pub fn small_angle_vector(a_err: &Matrix3<f64>) -> Vector3<f64> {
-    0.5 * Vector3::new(
-        a_err[(1, 2)] - a_err[(2, 1)],
-        a_err[(2, 0)] - a_err[(0, 2)],
-        a_err[(0, 1)] - a_err[(1, 0)],
-    )
+    0.5 * Vector3::new(a_err[(1, 2)] - a_err[(2, 1)], a_err[(2, 0)] - a_err[(0, 2)], a_err[(0, 1)] - a_err[(1, 0)])
 }
 
 /// The coordinate axis least aligned with `u` (the smallest |uᵢ|, the first on ties): crossed
@@ -144,7 +138,8 @@ mod tests {
         for i in 0..400 {
             let f = i as f64;
             let axis = Vector3::new((0.37 * f).sin(), (0.71 * f).cos(), (1.3 * f + 0.2).sin()).normalize();
-            let angle = [1e-9, 1e-4, 0.3, 1.5, 2.2, 3.0, std::f64::consts::PI - 1e-6, std::f64::consts::PI - 1e-9][i % 8];
+            let angle =
+                [1e-9, 1e-4, 0.3, 1.5, 2.2, 3.0, std::f64::consts::PI - 1e-6, std::f64::consts::PI - 1e-9][i % 8];
             let phi = axis * angle;
             let back = rotation_vector_of(&dcm_from_rotation_vector(&phi));
             assert!((back - phi).norm() < 1e-12 + 1e-9 * (angle > 3.1) as u8 as f64, "{phi:?} -> {back:?}");

@@ -44,10 +44,8 @@ impl Quat {
     pub fn from_dcm(a: &Matrix3<f64>) -> Self {
         let tr = a.trace();
         let candidates = [a[(0, 0)], a[(1, 1)], a[(2, 2)], tr];
-        let (i_max, _) = candidates
-            .iter()
-            .enumerate()
-            .fold((0, f64::MIN), |acc, (i, &x)| if x > acc.1 { (i, x) } else { acc });
+        let (i_max, _) =
+            candidates.iter().enumerate().fold((0, f64::MIN), |acc, (i, &x)| if x > acc.1 { (i, x) } else { acc });
         let q = match i_max {
             0 => Vector4::new(
                 1.0 + 2.0 * a[(0, 0)] - tr,
@@ -67,12 +65,7 @@ impl Quat {
                 1.0 + 2.0 * a[(2, 2)] - tr,
                 a[(0, 1)] - a[(1, 0)],
             ),
-            _ => Vector4::new(
-                a[(1, 2)] - a[(2, 1)],
-                a[(2, 0)] - a[(0, 2)],
-                a[(0, 1)] - a[(1, 0)],
-                1.0 + tr,
-            ),
+            _ => Vector4::new(a[(1, 2)] - a[(2, 1)], a[(2, 0)] - a[(0, 2)], a[(0, 1)] - a[(1, 0)], 1.0 + tr),
         };
         let q = Quat(q).normalized();
         if q.scalar() < 0.0 {

@@ -158,7 +158,11 @@ pub unsafe fn instantiate<M: Model>(
         match M::instantiate(&ctx) {
             Ok(model) => {
                 let inst = Instance::new(ctx, cb.logger, cb.componentEnvironment, logging_on != 0, model);
-                inst.log_at(Status::Ok, model_description::LOG_EVENTS, &format!("instantiated {} (GUID {})", M::info().model_identifier, inst.guid));
+                inst.log_at(
+                    Status::Ok,
+                    model_description::LOG_EVENTS,
+                    &format!("instantiated {} (GUID {})", M::info().model_identifier, inst.guid),
+                );
                 Box::into_raw(Box::new(inst)) as sys::fmi2Component
             }
             Err(e) => refuse(format!("fmi2Instantiate: {e}")),
@@ -221,7 +225,9 @@ pub unsafe fn setup_experiment<M: Model>(
 }
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::EnterInitializationMode, "fmi2EnterInitializationMode", |i| i.enter_initialization_mode())
+    with_instance::<M>(c, Call::EnterInitializationMode, "fmi2EnterInitializationMode", |i| {
+        i.enter_initialization_mode()
+    })
 }
 
 pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
@@ -273,7 +279,13 @@ pub unsafe fn get_boolean<M: Model>(c: sys::fmi2Component, vr: *const u32, n: us
 }
 
 /// This FMU has no String variables: any value reference is refused.
-pub unsafe fn strings<M: Model>(c: sys::fmi2Component, call: Call, fn_name: &str, vr: *const u32, n: usize) -> sys::fmi2Status {
+pub unsafe fn strings<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    fn_name: &str,
+    vr: *const u32,
+    n: usize,
+) -> sys::fmi2Status {
     with_instance::<M>(c, call, fn_name, |inst| {
         if n == 0 {
             return Status::Ok;
@@ -295,7 +307,12 @@ pub unsafe fn set_real<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize
     })
 }
 
-pub unsafe fn set_integer<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const c_int) -> sys::fmi2Status {
+pub unsafe fn set_integer<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    v: *const c_int,
+) -> sys::fmi2Status {
     with_instance::<M>(c, Call::SetValues, "fmi2SetInteger", |inst| {
         if let Err(s) = arrays_ok(inst, "fmi2SetInteger", n, &[vr.is_null(), v.is_null()]) {
             return s;
@@ -307,7 +324,12 @@ pub unsafe fn set_integer<M: Model>(c: sys::fmi2Component, vr: *const u32, n: us
     })
 }
 
-pub unsafe fn set_boolean<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const c_int) -> sys::fmi2Status {
+pub unsafe fn set_boolean<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    v: *const c_int,
+) -> sys::fmi2Status {
     with_instance::<M>(c, Call::SetValues, "fmi2SetBoolean", |inst| {
         if let Err(s) = arrays_ok(inst, "fmi2SetBoolean", n, &[vr.is_null(), v.is_null()]) {
             return s;
@@ -372,7 +394,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: sys::fmi2Component, state: *mut sys::f
     })
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate, size: *mut usize) -> sys::fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+    size: *mut usize,
+) -> sys::fmi2Status {
     with_instance::<M>(c, Call::FmuState, "fmi2SerializedFMUstateSize", |inst| {
         if size.is_null() {
             return inst.fail("fmi2SerializedFMUstateSize: null size pointer");
@@ -468,7 +494,11 @@ pub unsafe fn get_status<M: Model>(c: sys::fmi2Component, kind: sys::fmi2StatusK
     })
 }
 
-pub unsafe fn get_real_status<M: Model>(c: sys::fmi2Component, kind: sys::fmi2StatusKind, value: *mut f64) -> sys::fmi2Status {
+pub unsafe fn get_real_status<M: Model>(
+    c: sys::fmi2Component,
+    kind: sys::fmi2StatusKind,
+    value: *mut f64,
+) -> sys::fmi2Status {
     with_instance::<M>(c, Call::GetStatus, "fmi2GetRealStatus", |inst| {
         if value.is_null() {
             return inst.fail("fmi2GetRealStatus: null value pointer");
@@ -482,7 +512,11 @@ pub unsafe fn get_real_status<M: Model>(c: sys::fmi2Component, kind: sys::fmi2St
     })
 }
 
-pub unsafe fn get_boolean_status<M: Model>(c: sys::fmi2Component, kind: sys::fmi2StatusKind, value: *mut c_int) -> sys::fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: sys::fmi2Component,
+    kind: sys::fmi2StatusKind,
+    value: *mut c_int,
+) -> sys::fmi2Status {
     with_instance::<M>(c, Call::GetStatus, "fmi2GetBooleanStatus", |inst| {
         if value.is_null() {
             return inst.fail("fmi2GetBooleanStatus: null value pointer");

@@ -4,7 +4,7 @@
 use crate::model::{InstantiateContext, Log, Model, StepStatus};
 use crate::model_description::{self, LOG_CALLS, LOG_CATEGORIES, LOG_STATUS_ERROR, LOG_STATUS_FATAL};
 use crate::state_machine::{Call, State};
-use crate::vars::{Causality, Declarations, VarType, Values};
+use crate::vars::{Causality, Declarations, Values, VarType};
 use fmi_sys::fmi2 as sys;
 use serde::{Deserialize, Serialize};
 use std::any::TypeId;
@@ -634,9 +634,8 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep`: the communication point must be the instance's own time.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         if !(h.is_finite() && h > 0.0) {
-            return self.fail(&format!(
-                "fmi2DoStep: communicationStepSize = {h:.16e} refused: must be a finite number > 0"
-            ));
+            return self
+                .fail(&format!("fmi2DoStep: communicationStepSize = {h:.16e} refused: must be a finite number > 0"));
         }
         let tol = 1e-9 * self.time.abs().max(1.0);
         if !t.is_finite() || (t - self.time).abs() > tol {

@@ -26,8 +26,8 @@ macro_rules! export_fmi2 {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use super::*;
             use std::ffi::{c_char, c_int};
-            use $crate::fmi_sys::fmi2 as sys;
             use $crate::ffi;
+            use $crate::fmi_sys::fmi2 as sys;
             use $crate::state_machine::Call;
             type M = $model;
 
@@ -44,11 +44,24 @@ macro_rules! export_fmi2 {
                 ffi::model_description::<M>(buf, len)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: sys::fmi2Component, on: sys::fmi2Boolean, n: usize, cats: *const sys::fmi2String) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: sys::fmi2Component,
+                on: sys::fmi2Boolean,
+                n: usize,
+                cats: *const sys::fmi2String,
+            ) -> sys::fmi2Status {
                 ffi::set_debug_logging::<M>(c, on, n, cats)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Instantiate(name: sys::fmi2String, ty: sys::fmi2Type, guid: sys::fmi2String, res: sys::fmi2String, f: *const sys::fmi2CallbackFunctions, visible: sys::fmi2Boolean, log: sys::fmi2Boolean) -> sys::fmi2Component {
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: sys::fmi2String,
+                ty: sys::fmi2Type,
+                guid: sys::fmi2String,
+                res: sys::fmi2String,
+                f: *const sys::fmi2CallbackFunctions,
+                visible: sys::fmi2Boolean,
+                log: sys::fmi2Boolean,
+            ) -> sys::fmi2Component {
                 ffi::instantiate::<M>(name, ty, guid, res, f, visible, log)
             }
             #[no_mangle]
@@ -56,7 +69,14 @@ macro_rules! export_fmi2 {
                 ffi::free_instance::<M>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: sys::fmi2Component, tol_def: sys::fmi2Boolean, tol: f64, start: f64, stop_def: sys::fmi2Boolean, stop: f64) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: sys::fmi2Component,
+                tol_def: sys::fmi2Boolean,
+                tol: f64,
+                start: f64,
+                stop_def: sys::fmi2Boolean,
+                stop: f64,
+            ) -> sys::fmi2Status {
                 ffi::setup_experiment::<M>(c, tol_def, tol, start, stop_def, stop)
             }
             #[no_mangle]
@@ -76,39 +96,82 @@ macro_rules! export_fmi2 {
                 ffi::reset::<M>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut f64) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut f64,
+            ) -> sys::fmi2Status {
                 ffi::get_real::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut c_int) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut c_int,
+            ) -> sys::fmi2Status {
                 ffi::get_integer::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut c_int) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut c_int,
+            ) -> sys::fmi2Status {
                 ffi::get_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(c: sys::fmi2Component, vr: *const u32, n: usize, _v: *mut sys::fmi2String) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                _v: *mut sys::fmi2String,
+            ) -> sys::fmi2Status {
                 ffi::strings::<M>(c, Call::GetValues, "fmi2GetString", vr, n)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const f64) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                v: *const f64,
+            ) -> sys::fmi2Status {
                 ffi::set_real::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const c_int) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                v: *const c_int,
+            ) -> sys::fmi2Status {
                 ffi::set_integer::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const c_int) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                v: *const c_int,
+            ) -> sys::fmi2Status {
                 ffi::set_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(c: sys::fmi2Component, vr: *const u32, n: usize, _v: *const sys::fmi2String) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: sys::fmi2Component,
+                vr: *const u32,
+                n: usize,
+                _v: *const sys::fmi2String,
+            ) -> sys::fmi2Status {
                 ffi::strings::<M>(c, Call::SetValues, "fmi2SetString", vr, n)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: sys::fmi2Component,
+                s: *mut sys::fmi2FMUstate,
+            ) -> sys::fmi2Status {
                 ffi::get_fmu_state::<M>(c, s)
             }
             #[no_mangle]
@@ -116,36 +179,93 @@ macro_rules! export_fmi2 {
                 ffi::set_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: sys::fmi2Component,
+                s: *mut sys::fmi2FMUstate,
+            ) -> sys::fmi2Status {
                 ffi::free_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: sys::fmi2Component, s: sys::fmi2FMUstate, size: *mut usize) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: sys::fmi2Component,
+                s: sys::fmi2FMUstate,
+                size: *mut usize,
+            ) -> sys::fmi2Status {
                 ffi::serialized_fmu_state_size::<M>(c, s, size)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: sys::fmi2Component, s: sys::fmi2FMUstate, bytes: *mut sys::fmi2Byte, size: usize) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: sys::fmi2Component,
+                s: sys::fmi2FMUstate,
+                bytes: *mut sys::fmi2Byte,
+                size: usize,
+            ) -> sys::fmi2Status {
                 ffi::serialize_fmu_state::<M>(c, s, bytes, size)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: sys::fmi2Component, bytes: *const sys::fmi2Byte, size: usize, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: sys::fmi2Component,
+                bytes: *const sys::fmi2Byte,
+                size: usize,
+                s: *mut sys::fmi2FMUstate,
+            ) -> sys::fmi2Status {
                 ffi::deserialize_fmu_state::<M>(c, bytes, size, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: sys::fmi2Component, _u: *const u32, _nu: usize, _z: *const u32, _nz: usize, _dv: *const f64, _dz: *mut f64) -> sys::fmi2Status {
-                ffi::unsupported::<M>(c, Call::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative is false")
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: sys::fmi2Component,
+                _u: *const u32,
+                _nu: usize,
+                _z: *const u32,
+                _nz: usize,
+                _dv: *const f64,
+                _dz: *mut f64,
+            ) -> sys::fmi2Status {
+                ffi::unsupported::<M>(
+                    c,
+                    Call::GetDirectionalDerivative,
+                    "fmi2GetDirectionalDerivative",
+                    "providesDirectionalDerivative is false",
+                )
             }
             // ---- Co-Simulation
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: sys::fmi2Component, _vr: *const u32, _n: usize, _o: *const c_int, _v: *const f64) -> sys::fmi2Status {
-                ffi::unsupported::<M>(c, Call::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", "canInterpolateInputs is false")
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: sys::fmi2Component,
+                _vr: *const u32,
+                _n: usize,
+                _o: *const c_int,
+                _v: *const f64,
+            ) -> sys::fmi2Status {
+                ffi::unsupported::<M>(
+                    c,
+                    Call::SetRealInputDerivatives,
+                    "fmi2SetRealInputDerivatives",
+                    "canInterpolateInputs is false",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: sys::fmi2Component, _vr: *const u32, _n: usize, _o: *const c_int, _v: *mut f64) -> sys::fmi2Status {
-                ffi::unsupported::<M>(c, Call::GetRealOutputDerivatives, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder is 0")
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: sys::fmi2Component,
+                _vr: *const u32,
+                _n: usize,
+                _o: *const c_int,
+                _v: *mut f64,
+            ) -> sys::fmi2Status {
+                ffi::unsupported::<M>(
+                    c,
+                    Call::GetRealOutputDerivatives,
+                    "fmi2GetRealOutputDerivatives",
+                    "maxOutputDerivativeOrder is 0",
+                )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(c: sys::fmi2Component, t: f64, h: f64, no_prior: sys::fmi2Boolean) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: sys::fmi2Component,
+                t: f64,
+                h: f64,
+                no_prior: sys::fmi2Boolean,
+            ) -> sys::fmi2Status {
                 ffi::do_step::<M>(c, t, h, no_prior)
             }
             #[no_mangle]
@@ -153,23 +273,43 @@ macro_rules! export_fmi2 {
                 ffi::unsupported::<M>(c, Call::CancelStep, "fmi2CancelStep", "fmi2DoStep never returns fmi2Pending")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, _v: *mut sys::fmi2Status) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: sys::fmi2Component,
+                k: sys::fmi2StatusKind,
+                _v: *mut sys::fmi2Status,
+            ) -> sys::fmi2Status {
                 ffi::get_status::<M>(c, k, "fmi2GetStatus")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, v: *mut f64) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: sys::fmi2Component,
+                k: sys::fmi2StatusKind,
+                v: *mut f64,
+            ) -> sys::fmi2Status {
                 ffi::get_real_status::<M>(c, k, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, _v: *mut c_int) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: sys::fmi2Component,
+                k: sys::fmi2StatusKind,
+                _v: *mut c_int,
+            ) -> sys::fmi2Status {
                 ffi::get_status::<M>(c, k, "fmi2GetIntegerStatus")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, v: *mut c_int) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: sys::fmi2Component,
+                k: sys::fmi2StatusKind,
+                v: *mut c_int,
+            ) -> sys::fmi2Status {
                 ffi::get_boolean_status::<M>(c, k, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, _v: *mut sys::fmi2String) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: sys::fmi2Component,
+                k: sys::fmi2StatusKind,
+                _v: *mut sys::fmi2String,
+            ) -> sys::fmi2Status {
                 ffi::get_status::<M>(c, k, "fmi2GetStringStatus")
             }
             // ---- Model Exchange: exported for importers that resolve every symbol; never legal here.
@@ -178,7 +318,10 @@ macro_rules! export_fmi2 {
                 ffi::model_exchange::<M>(c, "fmi2EnterEventMode")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: sys::fmi2Component, _e: *mut sys::fmi2EventInfo) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: sys::fmi2Component,
+                _e: *mut sys::fmi2EventInfo,
+            ) -> sys::fmi2Status {
                 ffi::model_exchange::<M>(c, "fmi2NewDiscreteStates")
             }
             #[no_mangle]
@@ -186,7 +329,12 @@ macro_rules! export_fmi2 {
                 ffi::model_exchange::<M>(c, "fmi2EnterContinuousTimeMode")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: sys::fmi2Component, _n: sys::fmi2Boolean, _e: *mut sys::fmi2Boolean, _t: *mut sys::fmi2Boolean) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: sys::fmi2Component,
+                _n: sys::fmi2Boolean,
+                _e: *mut sys::fmi2Boolean,
+                _t: *mut sys::fmi2Boolean,
+            ) -> sys::fmi2Status {
                 ffi::model_exchange::<M>(c, "fmi2CompletedIntegratorStep")
             }
             #[no_mangle]
@@ -194,23 +342,43 @@ macro_rules! export_fmi2 {
                 ffi::model_exchange::<M>(c, "fmi2SetTime")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetContinuousStates(c: sys::fmi2Component, _x: *const f64, _n: usize) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: sys::fmi2Component,
+                _x: *const f64,
+                _n: usize,
+            ) -> sys::fmi2Status {
                 ffi::model_exchange::<M>(c, "fmi2SetContinuousStates")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDerivatives(c: sys::fmi2Component, _x: *mut f64, _n: usize) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: sys::fmi2Component,
+                _x: *mut f64,
+                _n: usize,
+            ) -> sys::fmi2Status {
                 ffi::model_exchange::<M>(c, "fmi2GetDerivatives")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetEventIndicators(c: sys::fmi2Component, _x: *mut f64, _n: usize) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: sys::fmi2Component,
+                _x: *mut f64,
+                _n: usize,
+            ) -> sys::fmi2Status {
                 ffi::model_exchange::<M>(c, "fmi2GetEventIndicators")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetContinuousStates(c: sys::fmi2Component, _x: *mut f64, _n: usize) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: sys::fmi2Component,
+                _x: *mut f64,
+                _n: usize,
+            ) -> sys::fmi2Status {
                 ffi::model_exchange::<M>(c, "fmi2GetContinuousStates")
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: sys::fmi2Component, _x: *mut f64, _n: usize) -> sys::fmi2Status {
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: sys::fmi2Component,
+                _x: *mut f64,
+                _n: usize,
+            ) -> sys::fmi2Status {
                 ffi::model_exchange::<M>(c, "fmi2GetNominalsOfContinuousStates")
             }
         }

@@ -238,13 +238,8 @@ pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
 
     // Outputs are computed in fmi2DoStep from the state; none depends directly on an input.
     io(w.write_event(Event::Start(BytesStart::new("ModelStructure"))));
-    let outputs: Vec<usize> = decl
-        .vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(k, _)| k + 1)
-        .collect();
+    let outputs: Vec<usize> =
+        decl.vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(k, _)| k + 1).collect();
     io(w.write_event(Event::Start(BytesStart::new("Outputs"))));
     for &i in &outputs {
         let mut u = BytesStart::new("Unknown");

@@ -122,7 +122,14 @@ mod tests {
 
     #[test]
     fn free_instance_always_works_and_do_step_only_when_stepping() {
-        for s in [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error, State::Fatal] {
+        for s in [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::Terminated,
+            State::Error,
+            State::Fatal,
+        ] {
             assert!(Call::FreeInstance.is_allowed(s));
             assert_eq!(Call::DoStep.is_allowed(s), s == State::StepComplete);
             assert!(!Call::ModelExchange.is_allowed(s));

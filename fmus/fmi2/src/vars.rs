@@ -261,10 +261,7 @@ impl Declarations {
             (_, VarType::Real) => Variability::Continuous,
             _ => Variability::Discrete,
         };
-        assert!(
-            !self.vars.iter().any(|v| v.name == name),
-            "variable {name} declared twice"
-        );
+        assert!(!self.vars.iter().any(|v| v.name == name), "variable {name} declared twice");
         let value_reference = self.vars.len() as u32;
         self.vars.push(ScalarVariable {
             name,
@@ -305,7 +302,14 @@ impl Declarations {
     pub fn real(&mut self, name: &str, c: Causality, start: f64, a: Attr, d: &str) -> Real {
         Real(self.reals(vec![name.to_string()], c, &[start], a, d))
     }
-    pub fn real_vec<const N: usize>(&mut self, name: &str, c: Causality, start: [f64; N], a: Attr, d: &str) -> RealVec<N> {
+    pub fn real_vec<const N: usize>(
+        &mut self,
+        name: &str,
+        c: Causality,
+        start: [f64; N],
+        a: Attr,
+        d: &str,
+    ) -> RealVec<N> {
         RealVec(self.reals(Self::vec_names(name, N), c, &start, a, d))
     }
     /// `start` is row-major.
@@ -350,11 +354,8 @@ impl Declarations {
 
     /// The value store with every start value in place (outputs start at zero/false).
     pub fn initial_values(&self) -> Values {
-        let mut v = Values {
-            real: vec![0.0; self.n_real],
-            integer: vec![0; self.n_int],
-            boolean: vec![false; self.n_bool],
-        };
+        let mut v =
+            Values { real: vec![0.0; self.n_real], integer: vec![0; self.n_int], boolean: vec![false; self.n_bool] };
         for sv in &self.vars {
             match sv.start {
                 Some(Start::Real(x)) => v.real[sv.slot] = x,

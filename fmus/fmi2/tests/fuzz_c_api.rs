@@ -128,15 +128,19 @@ impl UnitLib {
         self.vars.iter().filter(|v| v.ty == ty).collect()
     }
     fn settable(&self, ty: VT) -> Vec<&Var> {
-        self.vars.iter().filter(|v| v.ty == ty && matches!(v.causality, Causality::Parameter | Causality::Input)).collect()
+        self.vars
+            .iter()
+            .filter(|v| v.ty == ty && matches!(v.causality, Causality::Parameter | Causality::Input))
+            .collect()
     }
 }
 
 fn target_dir() -> PathBuf {
     // Integration tests know their target/tmp; the target folder is its parent.
-    Path::new(env!("CARGO_TARGET_TMPDIR")).parent().map(Path::to_path_buf).unwrap_or_else(|| {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target")
-    })
+    Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"))
 }
 
 fn lib_dir() -> PathBuf {
@@ -222,7 +226,8 @@ fn load(id: &'static str) -> UnitLib {
         path.display()
     );
     // SAFETY: one of our units; the symbols have the signatures of fmi2Functions.h.
-    let lib = unsafe { libloading::Library::new(&path) }.unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+    let lib =
+        unsafe { libloading::Library::new(&path) }.unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
     let xml = unsafe {
         let f: libloading::Symbol<unsafe extern "C" fn(*mut c_char, usize) -> usize> =
             lib.get(b"adcs_fmi2_model_description").expect("adcs_fmi2_model_description");
@@ -288,7 +293,14 @@ fn garbage_callbacks() -> sys::fmi2CallbackFunctions {
     }
 }
 
-fn fmi_sys_logger() -> unsafe extern "C" fn(sys::fmi2ComponentEnvironment, sys::fmi2String, sys::fmi2Status, sys::fmi2String, sys::fmi2String, ...) {
+fn fmi_sys_logger() -> unsafe extern "C" fn(
+    sys::fmi2ComponentEnvironment,
+    sys::fmi2String,
+    sys::fmi2Status,
+    sys::fmi2String,
+    sys::fmi2String,
+    ...
+) {
     adcs_fmi2::fmi_sys::fmi2::logger::callback_logger_handler
 }
 
@@ -469,39 +481,142 @@ enum StatusFn {
 
 #[derive(Clone, Debug)]
 enum Op {
-    Instantiate { slot: usize, name: NameSel, guid: GuidSel, ty: u32, res: ResSel, cb: CbSel, visible: bool, logging_on: bool },
+    Instantiate {
+        slot: usize,
+        name: NameSel,
+        guid: GuidSel,
+        ty: u32,
+        res: ResSel,
+        cb: CbSel,
+        visible: bool,
+        logging_on: bool,
+    },
     Free(Tgt),
-    DebugLogging { t: Tgt, on: bool, cats: Option<Vec<Cat>> },
-    Setup { t: Tgt, tol: Option<f64>, start: f64, stop: Option<f64> },
+    DebugLogging {
+        t: Tgt,
+        on: bool,
+        cats: Option<Vec<Cat>>,
+    },
+    Setup {
+        t: Tgt,
+        tol: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    },
     EnterInit(Tgt),
     ExitInit(Tgt),
     Terminate(Tgt),
     Reset(Tgt),
-    Get { t: Tgt, ty: VT, vrs: Vec<VrSel>, nulls: Nulls },
-    SetReal { t: Tgt, items: Vec<(VrSel, RealSel)>, nulls: Nulls },
-    SetInteger { t: Tgt, items: Vec<(VrSel, IntSel)>, nulls: Nulls },
-    SetBoolean { t: Tgt, items: Vec<(VrSel, i32)>, nulls: Nulls },
-    Strings { t: Tgt, set: bool, n: usize },
-    DoStep { t: Tgt, at: TSel, h: f64, no_prior: bool },
-    GetState { t: Tgt, into: usize, init: HInit },
-    SetState { t: Tgt, h: HSel },
-    FreeState { t: Tgt, h: HSel, null_pointer: bool },
-    StateSize { t: Tgt, h: HSel, null_out: bool },
-    Serialize { t: Tgt, h: HSel, buf: BufSel, store: usize },
-    Deserialize { t: Tgt, src: BytesSel, into: usize, init: HInit },
-    Status { t: Tgt, which: StatusFn, kind: u32, null_out: bool },
-    Unsupported { t: Tgt, which: u8 },
-    ModelExchange { t: Tgt, which: u8 },
+    Get {
+        t: Tgt,
+        ty: VT,
+        vrs: Vec<VrSel>,
+        nulls: Nulls,
+    },
+    SetReal {
+        t: Tgt,
+        items: Vec<(VrSel, RealSel)>,
+        nulls: Nulls,
+    },
+    SetInteger {
+        t: Tgt,
+        items: Vec<(VrSel, IntSel)>,
+        nulls: Nulls,
+    },
+    SetBoolean {
+        t: Tgt,
+        items: Vec<(VrSel, i32)>,
+        nulls: Nulls,
+    },
+    Strings {
+        t: Tgt,
+        set: bool,
+        n: usize,
+    },
+    DoStep {
+        t: Tgt,
+        at: TSel,
+        h: f64,
+        no_prior: bool,
+    },
+    GetState {
+        t: Tgt,
+        into: usize,
+        init: HInit,
+    },
+    SetState {
+        t: Tgt,
+        h: HSel,
+    },
+    FreeState {
+        t: Tgt,
+        h: HSel,
+        null_pointer: bool,
+    },
+    StateSize {
+        t: Tgt,
+        h: HSel,
+        null_out: bool,
+    },
+    Serialize {
+        t: Tgt,
+        h: HSel,
+        buf: BufSel,
+        store: usize,
+    },
+    Deserialize {
+        t: Tgt,
+        src: BytesSel,
+        into: usize,
+        init: HInit,
+    },
+    Status {
+        t: Tgt,
+        which: StatusFn,
+        kind: u32,
+        null_out: bool,
+    },
+    Unsupported {
+        t: Tgt,
+        which: u8,
+    },
+    ModelExchange {
+        t: Tgt,
+        which: u8,
+    },
     /// A call that is legal and sensible in the slot's current state (a guided walk that keeps
     /// the instances stepping between the random calls); executed as the concrete call it picks.
-    Legal { slot: usize, pick: Index, arg: Index, x: f64 },
+    Legal {
+        slot: usize,
+        pick: Index,
+        arg: Index,
+        x: f64,
+    },
     /// Several calls (a recipe of `Op::Legal`).
     Seq(Vec<Op>),
 }
 
 const REAL_SPECIAL: [f64; 20] = [
-    0.0, -0.0, 1.0, -1.0, 0.5, 1e-300, 5e-324, f64::MIN_POSITIVE, 1e300, -1e300, f64::MAX, f64::MIN,
-    f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e9, -1e9, 1e-9, 3.0e7, 7.0e-5,
+    0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    0.5,
+    1e-300,
+    5e-324,
+    f64::MIN_POSITIVE,
+    1e300,
+    -1e300,
+    f64::MAX,
+    f64::MIN,
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    1e9,
+    -1e9,
+    1e-9,
+    3.0e7,
+    7.0e-5,
 ];
 
 fn tgt() -> impl Strategy<Value = Tgt> {
@@ -553,8 +668,28 @@ fn start_time() -> BoxedStrategy<f64> {
 
 fn step_size() -> BoxedStrategy<f64> {
     let mut v: Vec<f64> = vec![
-        0.1, 0.1, 0.1, 0.1, 0.05, 0.2, 0.3, 1.0, 2.5, 10.0, 0.01, 1e-3, 1e-9, 1e-16, 5e-324, 0.0, -0.0, -0.1, -1e300,
-        f64::NAN, f64::INFINITY, f64::NEG_INFINITY,
+        0.1,
+        0.1,
+        0.1,
+        0.1,
+        0.05,
+        0.2,
+        0.3,
+        1.0,
+        2.5,
+        10.0,
+        0.01,
+        1e-3,
+        1e-9,
+        1e-16,
+        5e-324,
+        0.0,
+        -0.0,
+        -0.1,
+        -1e300,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
     ];
     if extreme() {
         v.extend([1e3, 1e6, 1e300, f64::MAX]);
@@ -629,7 +764,16 @@ fn instantiate_op() -> impl Strategy<Value = Op> {
         4 => Just(CbSel::LoggerAndGarbage),
     ];
     (0usize..2, name, guid, ty, res, cb, any::<bool>(), prop::bool::weighted(0.3)).prop_map(
-        |(slot, name, guid, ty, res, cb, visible, logging_on)| Op::Instantiate { slot, name, guid, ty, res, cb, visible, logging_on },
+        |(slot, name, guid, ty, res, cb, visible, logging_on)| Op::Instantiate {
+            slot,
+            name,
+            guid,
+            ty,
+            res,
+            cb,
+            visible,
+            logging_on,
+        },
     )
 }
 
@@ -661,42 +805,104 @@ fn op() -> BoxedStrategy<Op> {
         Just(StatusFn::String)
     ];
     let arms: Vec<(u32, BoxedStrategy<Op>)> = vec![
-        (90, (0usize..2, any::<Index>(), any::<Index>(), 0.0..1.0f64)
-            .prop_map(|(slot, pick, arg, x)| Op::Legal { slot, pick, arg, x })
-            .boxed()),
+        (
+            90,
+            (0usize..2, any::<Index>(), any::<Index>(), 0.0..1.0f64)
+                .prop_map(|(slot, pick, arg, x)| Op::Legal { slot, pick, arg, x })
+                .boxed(),
+        ),
         (3, instantiate_op().boxed()),
         (1, tgt().prop_map(Op::Free).boxed()),
-        (2, (tgt(), any::<bool>(), prop_oneof![10 => proptest::collection::vec(cat, 0..4).prop_map(Some), 1 => Just(None)])
-            .prop_map(|(t, on, cats)| Op::DebugLogging { t, on, cats })
-            .boxed()),
-        (5, (tgt(), tol, start_time(), stop).prop_map(|(t, tol, start, stop)| Op::Setup { t, tol, start, stop }).boxed()),
+        (
+            2,
+            (
+                tgt(),
+                any::<bool>(),
+                prop_oneof![10 => proptest::collection::vec(cat, 0..4).prop_map(Some), 1 => Just(None)],
+            )
+                .prop_map(|(t, on, cats)| Op::DebugLogging { t, on, cats })
+                .boxed(),
+        ),
+        (
+            5,
+            (tgt(), tol, start_time(), stop)
+                .prop_map(|(t, tol, start, stop)| Op::Setup { t, tol, start, stop })
+                .boxed(),
+        ),
         (5, tgt().prop_map(Op::EnterInit).boxed()),
         (5, tgt().prop_map(Op::ExitInit).boxed()),
         (1, tgt().prop_map(Op::Terminate).boxed()),
         (1, tgt().prop_map(Op::Reset).boxed()),
-        (6, (tgt(), vt, proptest::collection::vec(vr_sel(false), 0..12), nulls())
-            .prop_map(|(t, ty, vrs, nulls)| Op::Get { t, ty, vrs, nulls })
-            .boxed()),
-        (6, (tgt(), proptest::collection::vec((vr_sel(true), real_sel()), 0..6), nulls())
-            .prop_map(|(t, items, nulls)| Op::SetReal { t, items, nulls })
-            .boxed()),
-        (2, (tgt(), proptest::collection::vec((vr_sel(true), int_sel()), 0..4), nulls())
-            .prop_map(|(t, items, nulls)| Op::SetInteger { t, items, nulls })
-            .boxed()),
-        (2, (tgt(), proptest::collection::vec((vr_sel(true), prop_oneof![Just(0), Just(1), Just(2), Just(-1), Just(i32::MIN)]), 0..4), nulls())
-            .prop_map(|(t, items, nulls)| Op::SetBoolean { t, items, nulls })
-            .boxed()),
+        (
+            6,
+            (tgt(), vt, proptest::collection::vec(vr_sel(false), 0..12), nulls())
+                .prop_map(|(t, ty, vrs, nulls)| Op::Get { t, ty, vrs, nulls })
+                .boxed(),
+        ),
+        (
+            6,
+            (tgt(), proptest::collection::vec((vr_sel(true), real_sel()), 0..6), nulls())
+                .prop_map(|(t, items, nulls)| Op::SetReal { t, items, nulls })
+                .boxed(),
+        ),
+        (
+            2,
+            (tgt(), proptest::collection::vec((vr_sel(true), int_sel()), 0..4), nulls())
+                .prop_map(|(t, items, nulls)| Op::SetInteger { t, items, nulls })
+                .boxed(),
+        ),
+        (
+            2,
+            (
+                tgt(),
+                proptest::collection::vec(
+                    (vr_sel(true), prop_oneof![Just(0), Just(1), Just(2), Just(-1), Just(i32::MIN)]),
+                    0..4,
+                ),
+                nulls(),
+            )
+                .prop_map(|(t, items, nulls)| Op::SetBoolean { t, items, nulls })
+                .boxed(),
+        ),
         (1, (tgt(), any::<bool>(), 0usize..3).prop_map(|(t, set, n)| Op::Strings { t, set, n }).boxed()),
-        (12, (tgt(), at, step_size(), any::<bool>()).prop_map(|(t, at, h, no_prior)| Op::DoStep { t, at, h, no_prior }).boxed()),
+        (
+            12,
+            (tgt(), at, step_size(), any::<bool>())
+                .prop_map(|(t, at, h, no_prior)| Op::DoStep { t, at, h, no_prior })
+                .boxed(),
+        ),
         (3, (tgt(), 0usize..4, hinit()).prop_map(|(t, into, init)| Op::GetState { t, into, init }).boxed()),
         (3, (tgt(), hsel()).prop_map(|(t, h)| Op::SetState { t, h }).boxed()),
-        (1, (tgt(), hsel(), prop::bool::weighted(0.1)).prop_map(|(t, h, null_pointer)| Op::FreeState { t, h, null_pointer }).boxed()),
-        (1, (tgt(), hsel(), prop::bool::weighted(0.1)).prop_map(|(t, h, null_out)| Op::StateSize { t, h, null_out }).boxed()),
+        (
+            1,
+            (tgt(), hsel(), prop::bool::weighted(0.1))
+                .prop_map(|(t, h, null_pointer)| Op::FreeState { t, h, null_pointer })
+                .boxed(),
+        ),
+        (
+            1,
+            (tgt(), hsel(), prop::bool::weighted(0.1))
+                .prop_map(|(t, h, null_out)| Op::StateSize { t, h, null_out })
+                .boxed(),
+        ),
         (3, (tgt(), hsel(), buf, 0usize..3).prop_map(|(t, h, buf, store)| Op::Serialize { t, h, buf, store }).boxed()),
-        (3, (tgt(), bytes_sel(), 0usize..4, hinit()).prop_map(|(t, src, into, init)| Op::Deserialize { t, src, into, init }).boxed()),
-        (2, (tgt(), status_fn, prop_oneof![Just(0u32), Just(1), Just(2), Just(2), Just(3), Just(3), Just(4), Just(u32::MAX)], prop::bool::weighted(0.1))
-            .prop_map(|(t, which, kind, null_out)| Op::Status { t, which, kind, null_out })
-            .boxed()),
+        (
+            3,
+            (tgt(), bytes_sel(), 0usize..4, hinit())
+                .prop_map(|(t, src, into, init)| Op::Deserialize { t, src, into, init })
+                .boxed(),
+        ),
+        (
+            2,
+            (
+                tgt(),
+                status_fn,
+                prop_oneof![Just(0u32), Just(1), Just(2), Just(2), Just(3), Just(3), Just(4), Just(u32::MAX)],
+                prop::bool::weighted(0.1),
+            )
+                .prop_map(|(t, which, kind, null_out)| Op::Status { t, which, kind, null_out })
+                .boxed(),
+        ),
         (1, (tgt(), 0u8..4).prop_map(|(t, which)| Op::Unsupported { t, which }).boxed()),
         (1, (tgt(), 0u8..10).prop_map(|(t, which)| Op::ModelExchange { t, which }).boxed()),
     ];
@@ -774,7 +980,9 @@ enum Kind {
 fn legal(k: Kind, s: S) -> bool {
     use S::*;
     match k {
-        Kind::SetDebugLogging | Kind::Reset | Kind::FmuState => matches!(s, Instantiated | Init | StepComplete | Terminated | Error),
+        Kind::SetDebugLogging | Kind::Reset | Kind::FmuState => {
+            matches!(s, Instantiated | Init | StepComplete | Terminated | Error)
+        }
         Kind::SetupExperiment | Kind::EnterInit => s == Instantiated,
         Kind::ExitInit => s == Init,
         Kind::Terminate | Kind::DoStep => s == StepComplete,
@@ -842,7 +1050,16 @@ struct Pre {
 
 impl Harness {
     fn new(u: &'static UnitLib, case_no: usize) -> Self {
-        Harness { u, insts: [None, None], handles: [None; 4], leaked: vec![], bytes: [None, None, None], step: 0, trace: vec![], case_no }
+        Harness {
+            u,
+            insts: [None, None],
+            handles: [None; 4],
+            leaked: vec![],
+            bytes: [None, None, None],
+            step: 0,
+            trace: vec![],
+            case_no,
+        }
     }
 
     fn fail<T>(&self, msg: String) -> Result<T, TestCaseError> {
@@ -872,7 +1089,11 @@ impl Harness {
     fn post(&mut self, p: &Pre, what: &str, st: u32, if_legal: u8) -> Result<bool, TestCaseError> {
         let records = take_records();
         let Some(i) = p.slot else {
-            self.trace.push(format!("{what} on a {} component -> {}", if p.c.is_null() { "null" } else { "foreign" }, STATUS_NAMES.get(st as usize).unwrap_or(&"?")));
+            self.trace.push(format!(
+                "{what} on a {} component -> {}",
+                if p.c.is_null() { "null" } else { "foreign" },
+                STATUS_NAMES.get(st as usize).unwrap_or(&"?")
+            ));
             if st != ERROR {
                 return self.fail(format!("{what} on a null or foreign component answered {st}, expected fmi2Error"));
             }
@@ -892,7 +1113,11 @@ impl Harness {
         };
         self.trace.push(format!("{what} [{:?}] -> {}", p.s0, STATUS_NAMES.get(st as usize).unwrap_or(&"not a status")));
         let f = what.split(['(', ' ']).next().unwrap_or("").to_string();
-        STATS.with(|m| *m.borrow_mut().entry((f, format!("{:?}", p.s0), STATUS_NAMES.get(st as usize).unwrap_or(&"?").to_string())).or_default() += 1);
+        STATS.with(|m| {
+            *m.borrow_mut()
+                .entry((f, format!("{:?}", p.s0), STATUS_NAMES.get(st as usize).unwrap_or(&"?").to_string()))
+                .or_default() += 1
+        });
         if st > FATAL {
             return self.fail(format!("{what} answered {st}, which is no FMI 2.0 status of a synchronous call"));
         }
@@ -920,12 +1145,16 @@ impl Harness {
             };
             if let Some(level) = need {
                 if !records.iter().any(|r| r.0 == level) {
-                    return self.fail(format!("{what} answered {} but logged no {level} line: {records:?}", STATUS_NAMES[st as usize]));
+                    return self.fail(format!(
+                        "{what} answered {} but logged no {level} line: {records:?}",
+                        STATUS_NAMES[st as usize]
+                    ));
                 }
             }
             if let Some(name) = &inst.name {
                 if let Some(r) = records.iter().find(|r| &r.1 != name) {
-                    return self.fail(format!("{what}: log line under instance name {:?}, expected {name:?}: {r:?}", r.1));
+                    return self
+                        .fail(format!("{what}: log line under instance name {:?}, expected {name:?}: {r:?}", r.1));
                 }
             }
         }
@@ -955,7 +1184,8 @@ impl Harness {
 
     fn resolve(&self, ty: VT, s: VrSel) -> (u32, Option<&'static Var>) {
         let u = self.u;
-        let pick = |list: Vec<&'static Var>, i: Index| if list.is_empty() { None } else { Some(list[i.index(list.len())]) };
+        let pick =
+            |list: Vec<&'static Var>, i: Index| if list.is_empty() { None } else { Some(list[i.index(list.len())]) };
         let v = match s {
             VrSel::Typed(i) => pick(u.of_type(ty), i),
             VrSel::Settable(i) => pick(u.settable(ty), i),
@@ -996,7 +1226,8 @@ impl Harness {
 
     fn cleanup(&mut self) {
         let u = self.u;
-        let mut states: Vec<sys::fmi2FMUstate> = self.handles.iter_mut().filter_map(|h| h.take().map(|h| h.0)).collect();
+        let mut states: Vec<sys::fmi2FMUstate> =
+            self.handles.iter_mut().filter_map(|h| h.take().map(|h| h.0)).collect();
         states.append(&mut self.leaked);
         if !states.is_empty() {
             let cb = Box::new(sys::fmi2CallbackFunctions {
@@ -1118,9 +1349,12 @@ impl Harness {
                 let cs = |s: &Option<String>| s.as_ref().map(|s| CString::new(s.clone()).unwrap());
                 let (n, g, r) = (cs(&name_s), cs(&guid_s), cs(&res_s));
                 let ptr = |c: &Option<CString>| c.as_ref().map_or(null(), |c| c.as_ptr());
-                let cb_ptr: *const sys::fmi2CallbackFunctions = if matches!(cb, CbSel::NullStruct) { null() } else { &*callbacks };
+                let cb_ptr: *const sys::fmi2CallbackFunctions =
+                    if matches!(cb, CbSel::NullStruct) { null() } else { &*callbacks };
                 take_records();
-                let c = unsafe { api.fmi2Instantiate(ptr(&n), ty, ptr(&g), ptr(&r), cb_ptr, visible as c_int, logging_on as c_int) };
+                let c = unsafe {
+                    api.fmi2Instantiate(ptr(&n), ty, ptr(&g), ptr(&r), cb_ptr, visible as c_int, logging_on as c_int)
+                };
                 let records = take_records();
                 let mut expect = Some(
                     !matches!(cb, CbSel::NullStruct)
@@ -1135,7 +1369,11 @@ impl Harness {
                 self.trace.push(format!("{what} -> {}", if c.is_null() { "NULL" } else { "instance" }));
                 if let Some(e) = expect {
                     if e == c.is_null() {
-                        return self.fail(format!("{what} returned {}, expected {}; log: {records:?}", if c.is_null() { "NULL" } else { "an instance" }, if e { "an instance" } else { "NULL" }));
+                        return self.fail(format!(
+                            "{what} returned {}, expected {}; log: {records:?}",
+                            if c.is_null() { "NULL" } else { "an instance" },
+                            if e { "an instance" } else { "NULL" }
+                        ));
                     }
                 }
                 let has_logger = matches!(cb, CbSel::Logger | CbSel::LoggerAndGarbage);
@@ -1184,7 +1422,8 @@ impl Harness {
                         Cat::NullString => None,
                     })
                     .collect();
-                let ptrs: Vec<*const c_char> = strings.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
+                let ptrs: Vec<*const c_char> =
+                    strings.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
                 let (arr, n) = match &cats {
                     Some(_) => (if ptrs.is_empty() { null() } else { ptrs.as_ptr() }, ptrs.len()),
                     None => (null(), 2),
@@ -1220,9 +1459,21 @@ impl Harness {
                     || stop.is_some_and(|s| !(s.is_finite() && s >= start))
                     || tol.is_some_and(|x| !(x.is_finite() && x > 0.0));
                 let st = unsafe {
-                    api.fmi2SetupExperiment(p.c, tol.is_some() as c_int, tol.unwrap_or(0.0), start, stop.is_some() as c_int, stop.unwrap_or(0.0))
+                    api.fmi2SetupExperiment(
+                        p.c,
+                        tol.is_some() as c_int,
+                        tol.unwrap_or(0.0),
+                        start,
+                        stop.is_some() as c_int,
+                        stop.unwrap_or(0.0),
+                    )
                 };
-                if self.post(&p, &format!("fmi2SetupExperiment(tol {tol:?}, start {start:e}, stop {stop:?})"), st, set(&[if bad { ERROR } else { OK }]))? {
+                if self.post(
+                    &p,
+                    &format!("fmi2SetupExperiment(tol {tol:?}, start {start:e}, stop {stop:?})"),
+                    st,
+                    set(&[if bad { ERROR } else { OK }]),
+                )? {
                     let i = self.inst(&p);
                     i.start = start;
                     i.time = start;
@@ -1276,7 +1527,11 @@ impl Harness {
                     set(&[OK])
                 } else if p.s0 == S::Init {
                     // Outputs are computed from the parameters first: that may refuse them.
-                    if all_valid { set(&[OK, WARNING, ERROR]) } else { set(&[ERROR]) }
+                    if all_valid {
+                        set(&[OK, WARNING, ERROR])
+                    } else {
+                        set(&[ERROR])
+                    }
                 } else if all_valid {
                     set(&[OK])
                 } else {
@@ -1303,7 +1558,8 @@ impl Harness {
                         let st = unsafe { api.fmi2GetBoolean(p.c, vr_ptr, n, o) };
                         if self.post(&p, &what, st, expect)? && n > 0 {
                             if let Some(b) = out.iter().find(|b| !matches!(**b, 0 | 1)) {
-                                return self.fail(format!("{what} gave the fmi2Boolean {b}, neither fmi2True nor fmi2False"));
+                                return self
+                                    .fail(format!("{what} gave the fmi2Boolean {b}, neither fmi2True nor fmi2False"));
                             }
                         }
                     }
@@ -1319,7 +1575,12 @@ impl Harness {
                     let x = self.real_value(v, *x);
                     refused |= match v {
                         None => true,
-                        Some(v) => !settable(v, p.s0) || !x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m),
+                        Some(v) => {
+                            !settable(v, p.s0)
+                                || !x.is_finite()
+                                || v.min.is_some_and(|m| x < m)
+                                || v.max.is_some_and(|m| x > m)
+                        }
                     };
                     vr.push(r);
                     vals.push(x);
@@ -1345,7 +1606,11 @@ impl Harness {
                     };
                     refused |= match v {
                         None => true,
-                        Some(v) => !settable(v, p.s0) || v.min.is_some_and(|m| (x as f64) < m) || v.max.is_some_and(|m| x as f64 > m),
+                        Some(v) => {
+                            !settable(v, p.s0)
+                                || v.min.is_some_and(|m| (x as f64) < m)
+                                || v.max.is_some_and(|m| x as f64 > m)
+                        }
                     };
                     vr.push(r);
                     vals.push(x);
@@ -1383,7 +1648,12 @@ impl Harness {
                         api.fmi2GetString(p.c, vr.as_ptr(), n, vals.as_mut_ptr())
                     }
                 };
-                self.post(&p, &format!("fmi2{}String(n = {n})", if is_set { "Set" } else { "Get" }), st, set(&[if n == 0 { OK } else { ERROR }]))?;
+                self.post(
+                    &p,
+                    &format!("fmi2{}String(n = {n})", if is_set { "Set" } else { "Get" }),
+                    st,
+                    set(&[if n == 0 { OK } else { ERROR }]),
+                )?;
             }
             Op::DoStep { t, at, h, no_prior } => {
                 let p = self.pre(t, Kind::DoStep);
@@ -1431,7 +1701,12 @@ impl Harness {
                 let p = self.pre(t, Kind::FmuState);
                 let (ptr, snap) = self.handle(h);
                 let st = unsafe { api.fmi2SetFMUstate(p.c, ptr) };
-                if self.post(&p, &format!("fmi2SetFMUstate({h:?})"), st, set(&[if snap.is_some() { OK } else { ERROR }]))? {
+                if self.post(
+                    &p,
+                    &format!("fmi2SetFMUstate({h:?})"),
+                    st,
+                    set(&[if snap.is_some() { OK } else { ERROR }]),
+                )? {
                     let s = snap.unwrap();
                     let i = self.inst(&p);
                     i.state = s.state;
@@ -1446,7 +1721,9 @@ impl Harness {
                 let sp: *mut sys::fmi2FMUstate = if null_pointer { null_mut() } else { &mut ptr };
                 let expect = set(&[if matches!(h, HSel::Foreign) && !null_pointer { ERROR } else { OK }]);
                 let st = unsafe { api.fmi2FreeFMUstate(p.c, sp) };
-                if self.post(&p, &format!("fmi2FreeFMUstate({h:?}, null pointer {null_pointer})"), st, expect)? && !null_pointer {
+                if self.post(&p, &format!("fmi2FreeFMUstate({h:?}, null pointer {null_pointer})"), st, expect)?
+                    && !null_pointer
+                {
                     if let (HSel::Slot(k), Some(_)) = (h, snap) {
                         if !ptr.is_null() {
                             return self.fail("fmi2FreeFMUstate did not set the state to NULL".into());
@@ -1475,15 +1752,24 @@ impl Harness {
                 let known = self.post(&p, &format!("fmi2SerializedFMUstateSize({h:?})"), st, expect)?;
                 let p = self.pre(t, Kind::FmuState);
                 let n = if known { size } else { 16 };
-                let mut data = vec![0u8; match buf {
-                    BufSel::Exact | BufSel::Null => n,
-                    BufSel::Short(k) => n.saturating_sub(k),
-                    BufSel::Long(k) => n + k,
-                }];
-                let bp: *mut c_char = if matches!(buf, BufSel::Null) { null_mut() } else { data.as_mut_ptr() as *mut c_char };
+                let mut data = vec![
+                    0u8;
+                    match buf {
+                        BufSel::Exact | BufSel::Null => n,
+                        BufSel::Short(k) => n.saturating_sub(k),
+                        BufSel::Long(k) => n + k,
+                    }
+                ];
+                let bp: *mut c_char =
+                    if matches!(buf, BufSel::Null) { null_mut() } else { data.as_mut_ptr() as *mut c_char };
                 let ok = known && snap.is_some() && matches!(buf, BufSel::Exact | BufSel::Long(_));
                 let st = unsafe { api.fmi2SerializeFMUstate(p.c, ptr, bp, data.len()) };
-                if self.post(&p, &format!("fmi2SerializeFMUstate({h:?}, {buf:?} of {} bytes)", data.len()), st, set(&[if ok { OK } else { ERROR }]))? {
+                if self.post(
+                    &p,
+                    &format!("fmi2SerializeFMUstate({h:?}, {buf:?} of {} bytes)", data.len()),
+                    st,
+                    set(&[if ok { OK } else { ERROR }]),
+                )? {
                     let sp = u.state_pos();
                     if data.len() <= sp
                         || &data[..8] != STATE_MAGIC
@@ -1491,7 +1777,10 @@ impl Harness {
                         || data[STATE_HEADER_LEN] as usize != u.guid.len()
                         || &data[STATE_HEADER_LEN + 1..sp] != u.guid.as_bytes()
                     {
-                        return self.fail(format!("serialised state does not start with the magic, version and GUID: {:?}", &data[..data.len().min(64)]));
+                        return self.fail(format!(
+                            "serialised state does not start with the magic, version and GUID: {:?}",
+                            &data[..data.len().min(64)]
+                        ));
                     }
                     // an importer keeps the `size` bytes the FMU reported, not its whole buffer
                     data.truncate(n);
@@ -1499,7 +1788,11 @@ impl Harness {
                         return self.fail("serialised state's CRC-32 is not that of its payload".into());
                     }
                     if S::from_code(data[sp]) != Some(snap.unwrap().state) {
-                        return self.fail(format!("serialised state byte {} is not the state {:?}", data[sp], snap.unwrap().state));
+                        return self.fail(format!(
+                            "serialised state byte {} is not the state {:?}",
+                            data[sp],
+                            snap.unwrap().state
+                        ));
                     }
                     self.bytes[store] = Some((data, snap.unwrap()));
                 }
@@ -1579,13 +1872,16 @@ impl Harness {
             Op::Status { t, which, kind, null_out } => {
                 let p = self.pre(t, Kind::GetStatus);
                 let time = p.slot.map_or(0.0, |i| self.insts[i].as_ref().unwrap().time);
-                let what = format!("fmi2Get{}Status(kind {kind}, null {null_out})", match which {
-                    StatusFn::Status => "",
-                    StatusFn::Real => "Real",
-                    StatusFn::Integer => "Integer",
-                    StatusFn::Boolean => "Boolean",
-                    StatusFn::String => "String",
-                });
+                let what = format!(
+                    "fmi2Get{}Status(kind {kind}, null {null_out})",
+                    match which {
+                        StatusFn::Status => "",
+                        StatusFn::Real => "Real",
+                        StatusFn::Integer => "Integer",
+                        StatusFn::Boolean => "Boolean",
+                        StatusFn::String => "String",
+                    }
+                );
                 match which {
                     StatusFn::Status | StatusFn::Integer | StatusFn::String => {
                         let mut a: sys::fmi2Status = 9;
@@ -1603,7 +1899,13 @@ impl Harness {
                     StatusFn::Real => {
                         let mut v = f64::NAN;
                         let vp: *mut f64 = if null_out { null_mut() } else { &mut v };
-                        let expect = set(&[if null_out { ERROR } else if kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime { OK } else { DISCARD }]);
+                        let expect = set(&[if null_out {
+                            ERROR
+                        } else if kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime {
+                            OK
+                        } else {
+                            DISCARD
+                        }]);
                         let st = unsafe { api.fmi2GetRealStatus(p.c, kind, vp) };
                         if self.post(&p, &what, st, expect)? && st == OK && v.to_bits() != time.to_bits() {
                             return self.fail(format!("{what} gave the time {v:e}, the model has {time:e}"));
@@ -1612,7 +1914,13 @@ impl Harness {
                     StatusFn::Boolean => {
                         let mut v: c_int = 7;
                         let vp: *mut c_int = if null_out { null_mut() } else { &mut v };
-                        let expect = set(&[if null_out { ERROR } else if kind == sys::fmi2StatusKind_fmi2Terminated { OK } else { DISCARD }]);
+                        let expect = set(&[if null_out {
+                            ERROR
+                        } else if kind == sys::fmi2StatusKind_fmi2Terminated {
+                            OK
+                        } else {
+                            DISCARD
+                        }]);
                         let st = unsafe { api.fmi2GetBooleanStatus(p.c, kind, vp) };
                         if self.post(&p, &what, st, expect)? && st == OK && v != 0 {
                             return self.fail(format!("{what} gave {v}: the FMU never asks to terminate"));
@@ -1621,14 +1929,27 @@ impl Harness {
                 }
             }
             Op::Unsupported { t, which } => {
-                let kind = [Kind::GetDirectionalDerivative, Kind::SetRealInputDerivatives, Kind::GetRealOutputDerivatives, Kind::CancelStep][which as usize];
+                let kind = [
+                    Kind::GetDirectionalDerivative,
+                    Kind::SetRealInputDerivatives,
+                    Kind::GetRealOutputDerivatives,
+                    Kind::CancelStep,
+                ][which as usize];
                 let p = self.pre(t, kind);
                 let vr = [0u32];
                 let ord = [1 as c_int];
                 let mut v = [0.0f64];
                 let st = unsafe {
                     match which {
-                        0 => api.fmi2GetDirectionalDerivative(p.c, vr.as_ptr(), 1, vr.as_ptr(), 1, v.as_ptr(), v.as_mut_ptr()),
+                        0 => api.fmi2GetDirectionalDerivative(
+                            p.c,
+                            vr.as_ptr(),
+                            1,
+                            vr.as_ptr(),
+                            1,
+                            v.as_ptr(),
+                            v.as_mut_ptr(),
+                        ),
                         1 => api.fmi2SetRealInputDerivatives(p.c, vr.as_ptr(), 1, ord.as_ptr(), v.as_ptr()),
                         2 => api.fmi2GetRealOutputDerivatives(p.c, vr.as_ptr(), 1, ord.as_ptr(), v.as_mut_ptr()),
                         _ => api.fmi2CancelStep(p.c),
@@ -1701,7 +2022,12 @@ impl Harness {
                 .collect(),
             nulls: Nulls::None,
         };
-        let get = |ty| Op::Get { t, ty, vrs: (0..1 + arg.index(8)).map(|k| VrSel::TypedAt(arg.index(1 << 20) + 104_729 * k)).collect(), nulls: Nulls::None };
+        let get = |ty| Op::Get {
+            t,
+            ty,
+            vrs: (0..1 + arg.index(8)).map(|k| VrSel::TypedAt(arg.index(1 << 20) + 104_729 * k)).collect(),
+            nulls: Nulls::None,
+        };
         let h = [0.1, 0.1, 0.05, 0.2, 0.3, 1e-3, 1.0, 0.1 + x][arg.index(8)];
         let step = Op::DoStep { t, at: TSel::Exact, h, no_prior: false };
         let mut choices: Vec<Op> = match inst.state {
@@ -1728,7 +2054,12 @@ impl Harness {
                     None => Op::GetState { t, into: arg.index(4), init: HInit::Null },
                 },
                 match any_bytes {
-                    Some(k) => Op::Deserialize { t, src: BytesSel::Stored(k, Mutation::None), into: arg.index(4), init: HInit::Reuse },
+                    Some(k) => Op::Deserialize {
+                        t,
+                        src: BytesSel::Stored(k, Mutation::None),
+                        into: arg.index(4),
+                        init: HInit::Reuse,
+                    },
                     None => Op::GetState { t, into: arg.index(4), init: HInit::Null },
                 },
                 match any_handle {
@@ -1740,14 +2071,23 @@ impl Harness {
                 Op::Seq(vec![
                     Op::GetState { t, into: 3, init: HInit::Null },
                     Op::Serialize { t, h: HSel::Slot(3), buf: BufSel::Exact, store: 2 },
-                    Op::Deserialize { t, src: BytesSel::Stored(2, Mutation::SetState(arg.index(7) as u8)), into: 3, init: HInit::Reuse },
+                    Op::Deserialize {
+                        t,
+                        src: BytesSel::Stored(2, Mutation::SetState(arg.index(7) as u8)),
+                        into: 3,
+                        init: HInit::Reuse,
+                    },
                     Op::SetState { t, h: HSel::Slot(3) },
                 ]),
                 Op::Status { t, which: StatusFn::Real, kind: 2, null_out: false },
             ],
-            S::Terminated => vec![Op::Reset(t), get(VT::Real), Op::GetState { t, into: arg.index(4), init: HInit::Null }],
+            S::Terminated => {
+                vec![Op::Reset(t), get(VT::Real), Op::GetState { t, into: arg.index(4), init: HInit::Null }]
+            }
             S::Error => match handle {
-                Some(k) => vec![Op::Reset(t), Op::SetState { t, h: HSel::Slot(k) }, Op::SetState { t, h: HSel::Slot(k) }],
+                Some(k) => {
+                    vec![Op::Reset(t), Op::SetState { t, h: HSel::Slot(k) }, Op::SetState { t, h: HSel::Slot(k) }]
+                }
                 None => vec![Op::Reset(t)],
             },
             S::Fatal => vec![Op::Free(t)],

@@ -23,7 +23,13 @@ struct Toy {
 impl Model for Toy {
     type Vars = Vars;
     fn info() -> ModelInfo {
-        ModelInfo { model_identifier: "toy", description: "integrator", version: "1", default_step_s: 0.1, default_stop_s: 1.0 }
+        ModelInfo {
+            model_identifier: "toy",
+            description: "integrator",
+            version: "1",
+            default_step_s: 0.1,
+            default_stop_s: 1.0,
+        }
     }
     fn declare(d: &mut Declarations) -> Vars {
         Vars {
@@ -90,7 +96,9 @@ impl Handle {
 fn instantiate(cb: &sys::fmi2CallbackFunctions) -> sys::fmi2Component {
     let name = CString::new("toy1").unwrap();
     let g = guid();
-    unsafe { ffi::instantiate::<Toy>(name.as_ptr(), sys::fmi2Type_fmi2CoSimulation, g.as_ptr(), std::ptr::null(), cb, 0, 0) }
+    unsafe {
+        ffi::instantiate::<Toy>(name.as_ptr(), sys::fmi2Type_fmi2CoSimulation, g.as_ptr(), std::ptr::null(), cb, 0, 0)
+    }
 }
 
 fn init(c: sys::fmi2Component) {
@@ -113,7 +121,16 @@ fn null_instance_and_null_arrays_are_errors_not_crashes() {
         assert_eq!(ffi::do_step::<Toy>(null_mut(), 0.0, 0.1, 0), ERROR);
         assert_eq!(ffi::get_real::<Toy>(null_mut(), std::ptr::null(), 0, null_mut()), ERROR);
         ffi::free_instance::<Toy>(null_mut());
-        assert!(ffi::instantiate::<Toy>(std::ptr::null(), 1, std::ptr::null(), std::ptr::null(), std::ptr::null(), 0, 0).is_null());
+        assert!(ffi::instantiate::<Toy>(
+            std::ptr::null(),
+            1,
+            std::ptr::null(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0
+        )
+        .is_null());
         let cb = callbacks();
         let c = instantiate(&cb);
         assert!(!c.is_null());
@@ -131,7 +148,16 @@ fn wrong_guid_and_model_exchange_are_refused() {
     let g = guid();
     unsafe {
         assert!(ffi::instantiate::<Toy>(name.as_ptr(), 1, bad.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
-        assert!(ffi::instantiate::<Toy>(name.as_ptr(), sys::fmi2Type_fmi2ModelExchange, g.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
+        assert!(ffi::instantiate::<Toy>(
+            name.as_ptr(),
+            sys::fmi2Type_fmi2ModelExchange,
+            g.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0
+        )
+        .is_null());
     }
 }
 

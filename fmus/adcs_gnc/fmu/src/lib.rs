@@ -128,8 +128,8 @@ fn read_params(v: &Vars, values: &Values) -> Result<GncParams, String> {
         1 => FieldModel::Tilted,
         other => {
             return Err(format!(
-                "field_model = {other} refused: allowed are 0 (aligned dipole) and 1 (tilted dipole on the rotating Earth)"
-            ))
+            "field_model = {other} refused: allowed are 0 (aligned dipole) and 1 (tilted dipole on the rotating Earth)"
+        ))
         }
     };
     Ok(GncParams {

@@ -5,9 +5,7 @@
 //! 60° cone around +Z_B, 10″). Truth only feeds the sensors and the metrics, never the GNC.
 #![allow(dead_code)]
 
-use adcs_core::attitude::{
-    dcm_from_rotation_vector, orthonormalise_step, orthonormality_error, principal_angle, skew,
-};
+use adcs_core::attitude::{dcm_from_rotation_vector, orthonormalise_step, orthonormality_error, principal_angle, skew};
 use adcs_core::constants::*;
 use adcs_core::field::{DipoleField, FieldModel};
 use adcs_gnc::{Gnc, GncParams, Measurements, Mode};
@@ -138,18 +136,10 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
     let inertia = sc.inertia;
     let inertia_inv = inertia.try_inverse().unwrap();
     let mag_mis = dcm_from_rotation_vector(&sc.mag_misalign);
-    let (mtq_max, rw_tmax, rw_hmax) = (
-        params.mtq_max_am2,
-        params.rw_torque_max_nm,
-        params.rw_h_max_nms,
-    );
+    let (mtq_max, rw_tmax, rw_hmax) = (params.mtq_max_am2, params.rw_torque_max_nm, params.rw_h_max_nms);
     let target = params.a_target_bn;
     let mut gnc = Gnc::new(params).expect("params");
-    let mut x = Truth {
-        a: sc.a0,
-        w: sc.omega0,
-        h: 0.0,
-    };
+    let mut x = Truth { a: sc.a0, w: sc.omega0, h: 0.0 };
 
     let sense = |x: &Truth, t: f64, st_new: bool, rng: &mut ChaCha8Rng| -> Measurements {
         let r_n = kepler_position(sc.a_m, sc.e, sc.i_rad, t);
@@ -212,9 +202,7 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
     let mut sat_count = 0usize;
     let mut steps = 0usize;
 
-    let gnc_b = |x: &Truth, t: f64| {
-        (x.a * field.b_n(&kepler_position(sc.a_m, sc.e, sc.i_rad, t), t)).normalize()
-    };
+    let gnc_b = |x: &Truth, t: f64| (x.a * field.b_n(&kepler_position(sc.a_m, sc.e, sc.i_rad, t), t)).normalize();
     let mut out = gnc.initialize(0.0, &sense(&x, 0.0, true, &mut rng)).clone();
     let h = sc.h_gnc_s;
     let n_steps = (sc.duration_s / h).round() as usize;
@@ -244,11 +232,7 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
                 let b_b = a * field.b_n(&r_n, tt);
                 let r = r_n.norm();
                 let rb = a * (r_n / r);
-                let dist = if std::env::var("NO_DIST").is_ok() {
-                    0.0
-                } else {
-                    1.0
-                };
+                let dist = if std::env::var("NO_DIST").is_ok() { 0.0 } else { 1.0 };
                 let tau = dist * 3.0 * MU_EARTH_M3_S2 / (r * r * r) * rb.cross(&(inertia * rb))
                     + dist * sc.m_res.cross(&b_b)
                     + m_app.cross(&b_b)
@@ -257,24 +241,11 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
                 (-skew(w) * a, wd)
             };
             let (k1a, k1w) = deriv(&x.a, &x.w, x.h, t);
-            let (k2a, k2w) = deriv(
-                &(x.a + 0.5 * dt * k1a),
-                &(x.w + 0.5 * dt * k1w),
-                x.h + 0.5 * dt * hdot,
-                t + 0.5 * dt,
-            );
-            let (k3a, k3w) = deriv(
-                &(x.a + 0.5 * dt * k2a),
-                &(x.w + 0.5 * dt * k2w),
-                x.h + 0.5 * dt * hdot,
-                t + 0.5 * dt,
-            );
-            let (k4a, k4w) = deriv(
-                &(x.a + dt * k3a),
-                &(x.w + dt * k3w),
-                x.h + dt * hdot,
-                t + dt,
-            );
+            let (k2a, k2w) =
+                deriv(&(x.a + 0.5 * dt * k1a), &(x.w + 0.5 * dt * k1w), x.h + 0.5 * dt * hdot, t + 0.5 * dt);
+            let (k3a, k3w) =
+                deriv(&(x.a + 0.5 * dt * k2a), &(x.w + 0.5 * dt * k2w), x.h + 0.5 * dt * hdot, t + 0.5 * dt);
+            let (k4a, k4w) = deriv(&(x.a + dt * k3a), &(x.w + dt * k3w), x.h + dt * hdot, t + dt);
             x.a += dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
             x.w += dt / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
             x.h += dt * hdot;
