@@ -14,9 +14,10 @@
 //! sin/cos), integers by rejection (no modulo bias). Only `distribution = "normal"` (ln) and a
 //! nonzero `axes_max_deg` (sin, cos) call the platform's libm.
 
-use crate::scenario::Scenario;
-use crate::ssp::{self, ParamValue};
-use crate::system::{self, BuildOptions, SystemPlan, ValueOrigin};
+use crate::mission::MissionPlan;
+use cosim::scenario::Scenario;
+use cosim::ssp::{self, ParamValue};
+use cosim::system::{self, BuildOptions, SystemPlan, ValueOrigin};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use serde::{Deserialize, Serialize};
@@ -729,14 +730,14 @@ impl Campaign {
             "scenario".into(),
             match &self.scenario {
                 Some(p) => read(p)?,
-                None => crate::scenario::DEFAULT_SCENARIO.as_bytes().to_vec(),
+                None => crate::defaults::DEFAULT_SCENARIO.as_bytes().to_vec(),
             },
         ));
         v.push((
             "system".into(),
             match &self.system {
                 Some(p) => read(p)?,
-                None => ssp::DEFAULT_SSD.as_bytes().to_vec(),
+                None => crate::defaults::DEFAULT_SSD.as_bytes().to_vec(),
             },
         ));
         Ok(v)
@@ -744,10 +745,10 @@ impl Campaign {
 
     /// The shared plan of every run: the system and scenario with the campaign's stop and
     /// settling times, checked once.
-    pub fn base_plan(&self, fmu_dir: Option<PathBuf>) -> Result<SystemPlan, crate::Error> {
+    pub fn base_plan(&self, fmu_dir: Option<PathBuf>) -> Result<MissionPlan, crate::Error> {
         let loaded = match &self.system {
             Some(p) => ssp::load(p)?,
-            None => ssp::load_default()?,
+            None => crate::defaults::load_default()?,
         };
         let mut scenario = match &self.scenario {
             Some(p) => {
@@ -755,20 +756,21 @@ impl Campaign {
                     .map_err(|e| crate::Error::Io(format!("cannot read the scenario {}: {e}", p.display())))?;
                 Scenario::parse(&text, &p.display().to_string())?
             }
-            None => Scenario::default_mission(),
+            None => crate::defaults::default_scenario(),
         };
         if let Some(s) = self.settling_time_s {
-            scenario.metrics.settling_time_s = s;
+            scenario.metrics.insert("settling_time_s".into(), toml::Value::Float(s));
         }
         let opts = BuildOptions { fmu_dir, overrides: Vec::new(), stop_time_s: self.stop_time_s, seed: None };
-        system::build(&loaded, &scenario, &opts)
+        MissionPlan::new(system::build(&loaded, &scenario, &opts)?)
     }
 
     /// The nominal values of the dispersed quantities, from the plan (its parameter values,
     /// else the FMUs' start values). Refuses a plan that lacks a variable a dispersion sets.
-    pub fn nominal(&self, plan: &SystemPlan) -> Result<Nominal, crate::Error> {
-        let truth = plan.scenario.metrics.truth.clone();
-        let gnc = plan.scenario.metrics.gnc.clone();
+    pub fn nominal(&self, mission: &MissionPlan) -> Result<Nominal, crate::Error> {
+        let truth = mission.config.truth.clone();
+        let gnc = mission.config.gnc.clone();
+        let plan = &mission.system;
         let get = |comp: &str, var: &str| -> Option<f64> { plan_value(plan, comp, var) };
         let must = |var: &str, why: &str| -> Result<f64, crate::Error> {
             get(&truth, var).ok_or_else(|| {
@@ -874,9 +876,10 @@ impl Campaign {
 
     /// The plan of a case: the shared plan with the case's values (only the dispersed
     /// quantities are written; the GNC's onboard values as the campaign says).
-    pub fn apply(&self, base: &SystemPlan, n: &Nominal, c: &CaseInputs) -> Result<SystemPlan, crate::Error> {
+    pub fn apply(&self, base: &MissionPlan, n: &Nominal, c: &CaseInputs) -> Result<MissionPlan, crate::Error> {
         let d = &self.dispersions;
-        let mut p = base.clone();
+        let mut mission = base.clone();
+        let p = &mut mission.system;
         let o = ValueOrigin::Campaign;
         let f = |x: f64| toml::Value::Float(x);
         let v3 = |v: &[f64; 3]| toml::Value::Array(v.iter().map(|x| f(*x)).collect());
@@ -918,7 +921,7 @@ impl Campaign {
                 }
             }
         }
-        Ok(p)
+        Ok(mission)
     }
 }
 

@@ -1,54 +1,28 @@
-//! `adcs_master`: a co-simulation master for FMI 2.0 Co-Simulation units, and the mission
-//! report of the ADCS loop (plant → sensors → GNC).
+//! `adcs_master`: the ADCS mission tool on top of the [`cosim`] engine: the mission's
+//! defaults, its figures, reports and plots, Monte Carlo campaigns.
 //!
-//! Layers, each testable alone:
-//! - [`scheduler`]: the integer-tick, multi-rate Gauss–Seidel algorithm over the small
-//!   [`scheduler::Unit`] trait (tested with mock units);
-//! - [`fmi`] and [`fmu_log`]: loading FMUs (unzip, `fmi-schema` model description, `fmi-sys`
-//!   bindings), instances freed on drop, each unit's log routed with its instance name;
-//! - [`ssp`]: the SSP system description; [`scenario`]: the TOML run settings;
-//! - [`system`]: all checks before a run, and the runnable [`system::SystemPlan`];
-//! - [`run`]: one run (recording, figures, outputs); [`metrics`]: the mission figures;
-//!   [`report`] and [`plots`]: the files.
+//! - [`defaults`]: the default system and scenario compiled in, and where their FMUs are;
+//! - [`mission`]: which components and variables the figures read (the scenario's
+//!   `[metrics]`), the probe that samples them, and one mission run;
+//! - [`metrics`]: the mission figures; [`report`] and [`plots`]: the files;
 //! - [`campaign`] and [`montecarlo`]: Monte Carlo campaigns (dispersions, parallel runs,
 //!   shards and their exact merge).
 //!
-//! A run is fully determined by its plan (system, parameters, seed) and owns its instances,
-//! so many runs can execute in one process, in parallel threads (Monte Carlo).
+//! The engine knows nothing of the mission; the commands that need the unit crates
+//! themselves (`adcs bench`, `adcs analyze`) are programs of their own (see [`tools`]).
 
 // `u64::is_multiple_of` needs Rust 1.87; the workspace's rust-version is 1.80.
 #![allow(clippy::manual_is_multiple_of)]
 
-#[cfg(feature = "analyze")]
-pub mod analyze;
-#[cfg(feature = "bench-direct")]
-pub mod bench;
 pub mod campaign;
-pub mod fmi;
-pub mod fmu_log;
+pub mod cli;
+pub mod defaults;
 pub mod metrics;
+pub mod mission;
 pub mod montecarlo;
 pub mod plots;
 pub mod report;
-pub mod run;
-pub mod scenario;
-pub mod scheduler;
-pub mod ssp;
-pub mod system;
+pub mod tools;
 
-/// Everything that can stop the master, each with a message that names the problem.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error("{0}")]
-    Ssp(#[from] ssp::SspError),
-    #[error("{0}")]
-    Fmu(#[from] fmi::FmuError),
-    #[error("{0}")]
-    Config(#[from] system::ConfigError),
-    #[error("{0}")]
-    Scenario(#[from] scenario::ScenarioError),
-    #[error("{0}")]
-    Run(String),
-    #[error("{0}")]
-    Io(String),
-}
+/// The errors of the mission tool are the engine's: each names the problem.
+pub use cosim::Error;

@@ -1,9 +1,9 @@
 //! `adcs`: runs FMI 2.0 co-simulations described in SSP and reports the ADCS mission.
 
-use adcs_master::run::{run, RunOptions};
-use adcs_master::scenario::{parse_set, Scenario};
-use adcs_master::system::{self, BuildOptions, SystemPlan};
-use adcs_master::{report, ssp, Error};
+use adcs_master::cli::{plan_of, SystemArgs};
+use adcs_master::mission::{run, MissionPlan, RunOptions};
+use adcs_master::report;
+use adcs_master::tools::{self, AnalyzeArgs, BenchArgs};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,27 +17,6 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-}
-
-#[derive(Args, Clone)]
-struct SystemArgs {
-    /// System description: an .ssd file or an .ssp archive (default: the embedded default system)
-    system: Option<PathBuf>,
-    /// Scenario TOML (default: the embedded 3-orbit mission of MISSION.md)
-    #[arg(long)]
-    scenario: Option<PathBuf>,
-    /// Parameter override, component.variable=value (repeatable), e.g. --set plant.orbit_e=0.01
-    #[arg(long = "set", value_name = "COMP.VAR=VALUE")]
-    set: Vec<String>,
-    /// Folder holding the FMUs (each component's FMU is DIR/<file name of its source>)
-    #[arg(long, value_name = "DIR")]
-    fmu_dir: Option<PathBuf>,
-    /// Stop time [s], overriding the scenario
-    #[arg(long, value_name = "SECONDS")]
-    stop: Option<f64>,
-    /// Seed, overriding the scenario (written to every component's Integer parameter `seed`)
-    #[arg(long)]
-    seed: Option<i64>,
 }
 
 #[derive(Subcommand)]
@@ -73,11 +52,9 @@ enum Command {
         sys: SystemArgs,
     },
     /// Linear design of the pointing loop: Bode of L, S, T and Nyquist per axis, with the margins
-    #[cfg(feature = "analyze")]
-    Analyze(adcs_master::analyze::AnalyzeArgs),
+    Analyze(AnalyzeArgs),
     /// Wall time of the 3-orbit mission through the FMUs, and of the same loop calling the unit crates directly
-    #[cfg(feature = "bench-direct")]
-    Bench(adcs_master::bench::BenchArgs),
+    Bench(BenchArgs),
 }
 
 #[derive(Args)]
@@ -224,29 +201,8 @@ fn montecarlo(cmd: McCommand) -> ExitCode {
     }
 }
 
-/// Loads the SSD and the scenario, applies the command line, checks everything.
-fn plan_of(a: &SystemArgs) -> Result<SystemPlan, Error> {
-    let loaded = match &a.system {
-        Some(p) => ssp::load(p)?,
-        None => ssp::load_default()?,
-    };
-    let scenario = match &a.scenario {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Error::Io(format!("cannot read the scenario {}: {e}", p.display())))?;
-            Scenario::parse(&text, &p.display().to_string())?
-        }
-        None => Scenario::default_mission(),
-    };
-    let mut overrides = Vec::new();
-    for s in &a.set {
-        overrides.push(parse_set(s).map_err(|m| Error::Config(system::ConfigError(m)))?);
-    }
-    let opts = BuildOptions { fmu_dir: a.fmu_dir.clone(), overrides, stop_time_s: a.stop, seed: a.seed };
-    system::build(&loaded, &scenario, &opts)
-}
-
-fn describe(plan: &SystemPlan) -> String {
+fn describe(mission: &MissionPlan) -> String {
+    let plan = &mission.system;
     let s = &plan.schedule;
     let order: Vec<&str> = s.order.iter().map(|&k| plan.components[k].name.as_str()).collect();
     let mut o = format!(
@@ -274,7 +230,7 @@ fn describe(plan: &SystemPlan) -> String {
     if !plan.unconnected_inputs.is_empty() {
         o.push_str(&format!("  unconnected inputs (start values kept): {}\n", plan.unconnected_inputs.join(", ")));
     }
-    match &plan.metrics {
+    match &mission.metrics {
         Ok(_) => o.push_str("  mission figures: on\n"),
         Err(why) => o.push_str(&format!("  mission figures: off ({why})\n")),
     }
@@ -384,32 +340,8 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
-        #[cfg(feature = "analyze")]
-        Command::Analyze(a) => match adcs_master::analyze::main(&a) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("adcs: {e}");
-                ExitCode::from(1)
-            }
-        },
-        #[cfg(feature = "bench-direct")]
-        Command::Bench(a) => {
-            // the embedded default system and scenario, as the direct loop reproduces them
-            let sys = SystemArgs {
-                system: None,
-                scenario: None,
-                set: a.set.clone(),
-                fmu_dir: a.fmu_dir.clone(),
-                stop: a.stop,
-                seed: None,
-            };
-            match plan_of(&sys).and_then(|p| adcs_master::bench::main(&a, &p)) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
-                    eprintln!("adcs: {e}");
-                    ExitCode::from(1)
-                }
-            }
-        }
+        // programs of their own, which link the unit crates (see adcs_master::tools)
+        Command::Analyze(_) => tools::forward("adcs-analyze"),
+        Command::Bench(_) => tools::forward("adcs-bench"),
     }
 }

@@ -24,10 +24,10 @@
 
 use crate::campaign::{Campaign, CaseInputs, Nominal};
 use crate::metrics::{self, Bound, Check, P_3SIGMA};
+use crate::mission::{self, MissionPlan, RunOptions, RunReport};
 use crate::plots::{self, Axis, Panel, Series, COLORS, GREY, RED};
 use crate::report::num;
-use crate::run::{self, RunOptions, RunReport};
-use crate::system::SystemPlan;
+
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -230,7 +230,7 @@ pub fn record_of(index: u64, inputs: Option<CaseInputs>, r: &RunReport) -> (RunR
 /// The shared plan, the nominal values, and the campaign's identity.
 pub struct Prepared {
     pub campaign: Campaign,
-    pub base: SystemPlan,
+    pub base: MissionPlan,
     pub nominal: Nominal,
     pub identity: Identity,
 }
@@ -249,7 +249,7 @@ pub fn prepare(campaign: Campaign, fmu_dir: Option<PathBuf>, runs: u64) -> Resul
 }
 
 /// The plan and inputs of case `i`.
-pub fn case_plan(p: &Prepared, i: u64) -> Result<(SystemPlan, CaseInputs), String> {
+pub fn case_plan(p: &Prepared, i: u64) -> Result<(MissionPlan, CaseInputs), String> {
     let inputs = p.campaign.case(&p.nominal, i)?;
     let plan = p.campaign.apply(&p.base, &p.nominal, &inputs).map_err(|e| format!("refused: {e}"))?;
     Ok((plan, inputs))
@@ -268,7 +268,7 @@ pub fn run_case(p: &Prepared, i: u64) -> (RunRecord, [Vec<f64>; 4]) {
             Ok(x) => x,
             Err(e) => return (RunRecord::failed(i, Some(inputs), format!("refused: {e}")), Default::default()),
         };
-        match run::run(&plan, &RunOptions::default()) {
+        match mission::run(&plan, &RunOptions::default()) {
             Ok(r) => record_of(i, Some(inputs), &r),
             Err(e) => (RunRecord::failed(i, Some(inputs), e.to_string()), Default::default()),
         }
@@ -323,7 +323,8 @@ pub struct Identity {
 }
 
 impl Identity {
-    pub fn of(c: &Campaign, plan: &SystemPlan, runs: u64) -> Result<Identity, crate::Error> {
+    pub fn of(c: &Campaign, mission: &MissionPlan, runs: u64) -> Result<Identity, crate::Error> {
+        let plan = &mission.system;
         let texts = c.identity_texts()?;
         let parts: Vec<&[u8]> = texts.iter().map(|(_, b)| b.as_slice()).collect();
         let mut fmus = Vec::new();
@@ -343,7 +344,7 @@ impl Identity {
             inputs_fnv1a64: format!("{:016x}", fnv1a64(&parts)),
             fmus,
             stop_time_s: plan.schedule.time_s(plan.schedule.stop_tick),
-            settling_time_s: plan.scenario.metrics.settling_time_s,
+            settling_time_s: mission.config.settling_time_s,
             dispersions: serde_json::to_value(&c.dispersions).expect("plain values"),
         })
     }

@@ -1,7 +1,7 @@
 //! SVG plots with `plotters` (its SVG backend: text is left to the viewer, so no font library
 //! is needed on the machine that draws).
 
-use crate::run::RunReport;
+use crate::mission::RunReport;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -2,8 +2,8 @@
 //! printed on the terminal.
 
 use crate::metrics::{Bound, Check, Figures, MetricSettings, P_3SIGMA};
-use crate::run::RunReport;
-use crate::system::{SystemPlan, ValueOrigin};
+use crate::mission::{MissionPlan, RunReport};
+use cosim::system::ValueOrigin;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -63,7 +63,8 @@ fn check_json(c: &Check) -> Value {
 }
 
 /// `metrics.json` (the keys of ICD.md "Mission figures", and more).
-pub fn metrics_json(plan: &SystemPlan, r: &RunReport) -> Value {
+pub fn metrics_json(mission: &MissionPlan, r: &RunReport) -> Value {
+    let plan = &mission.system;
     let f = r.figures.as_ref();
     let s = r.settings.as_ref();
     let g = |k: fn(&Figures) -> Option<f64>| f.and_then(k);
@@ -145,7 +146,8 @@ fn table(out: &mut String, checks: &[Check], s: Option<&MetricSettings>, head: [
 }
 
 /// `report.md`.
-pub fn report_md(plan: &SystemPlan, r: &RunReport, plots: &[PathBuf]) -> String {
+pub fn report_md(mission: &MissionPlan, r: &RunReport, plots: &[PathBuf]) -> String {
+    let plan = &mission.system;
     let mut o = String::new();
     let _ = writeln!(o, "# ADCS co-simulation report\n");
     match &r.failure {
@@ -358,7 +360,7 @@ pub fn summary_text(r: &RunReport) -> String {
 }
 
 /// Writes metrics.json, report.md, log.txt and (if asked) the plots into `dir`.
-pub fn write_all(dir: &Path, plan: &SystemPlan, r: &RunReport, plots: bool) -> Result<Vec<PathBuf>, crate::Error> {
+pub fn write_all(dir: &Path, plan: &MissionPlan, r: &RunReport, plots: bool) -> Result<Vec<PathBuf>, crate::Error> {
     let io = |p: &Path, e: std::io::Error| crate::Error::Io(format!("cannot write {}: {e}", p.display()));
     let mut files = Vec::new();
     let mut plot_files = Vec::new();

@@ -2,21 +2,20 @@
 //! campaign does): a run is fully determined by its plan and seed, whatever the threads.
 
 mod common;
-use adcs_master::run::{run, RunOptions};
-use adcs_master::scenario::Scenario;
-use adcs_master::ssp;
-use adcs_master::system::{build, BuildOptions};
+use adcs_master::defaults::{default_scenario, load_default};
+use adcs_master::mission::{run, MissionPlan, RunOptions};
 use common::*;
+use cosim::system::{build, BuildOptions};
 
 #[test]
 fn parallel_runs_equal_sequential_runs() {
     let dir = require_fmus();
     let opts = BuildOptions { fmu_dir: Some(dir), stop_time_s: Some(120.0), ..Default::default() };
-    let base = build(&ssp::load_default().unwrap(), &Scenario::default_mission(), &opts).unwrap();
+    let base = MissionPlan::new(build(&load_default().unwrap(), &default_scenario(), &opts).unwrap()).unwrap();
     let plans: Vec<_> = (1..=3)
         .map(|seed| {
             let mut p = base.clone();
-            p.set_seed(seed).unwrap();
+            p.system.set_seed(seed).unwrap();
             p
         })
         .collect();

@@ -170,18 +170,18 @@ mod tests {
         install();
         let sink = LogSink::new();
         let _g = capture(&sink);
-        fmu_record("plant", log::Level::Warn, "hello");
+        fmu_record("body", log::Level::Warn, "hello");
         let other = std::thread::spawn(|| {
             let s = LogSink::new();
             let _g = capture(&s);
-            fmu_record("plant", log::Level::Error, "from the other thread");
+            fmu_record("body", log::Level::Error, "from the other thread");
             s.lines().len()
         });
         assert_eq!(other.join().unwrap(), 1);
-        fmu_record("gnc", log::Level::Info, "mode switch");
+        fmu_record("ctrl", log::Level::Info, "mode switch");
         let lines = sink.lines();
         assert_eq!(lines.len(), 2);
-        assert_eq!(lines[0].to_string(), "[plant] warning: hello");
-        assert_eq!(sink.tail_of("gnc", 5)[0].text, "mode switch");
+        assert_eq!(lines[0].to_string(), "[body] warning: hello");
+        assert_eq!(sink.tail_of("ctrl", 5)[0].text, "mode switch");
     }
 }

@@ -1,4 +1,4 @@
-//! `adcs bench`: wall time of the default mission through the three FMUs, and of the same
+//! `adcs-bench`, run by `adcs bench` (see `adcs_master::tools`): wall time of the default mission through the three FMUs, and of the same
 //! loop calling the unit crates (`adcs_plant`, `adcs_sensors`, `adcs_gnc`) directly, without
 //! FMI; their ratio is the FMI overhead.
 //!
@@ -9,32 +9,20 @@
 //! system) and the catalogue shipped in the sensors FMU, so both loops compute the same
 //! trajectory: the bench checks the final states agree.
 
-use crate::fmi::Instance;
-use crate::fmu_log::{self, LogSink};
-use crate::scheduler::{NoObserver, Scheduler};
-use crate::system::SystemPlan;
 use adcs_gnc::{Gnc, GncParams, Measurements};
+use adcs_master::cli::{plan_of, SystemArgs};
+use adcs_master::mission::MetricsPlan;
+use adcs_master::tools::BenchArgs;
+use adcs_master::Error;
 use adcs_plant::{Plant, PlantCommand, PlantOutputs, PlantParams};
 use adcs_sensors::{Catalogue, MagParams, Sensors, StarTrackerParams, CATALOGUE_RESOURCE_NAME};
+use clap::Parser;
+use cosim::fmi::Instance;
+use cosim::fmu_log::{self, LogSink};
+use cosim::scheduler::{NoObserver, Scheduler, Unit, UnitError};
+use cosim::system::{ConfigError, SystemPlan};
 use std::sync::Arc;
 use std::time::Instant;
-
-/// Options of `adcs bench`.
-#[derive(clap::Args, Clone, Debug)]
-pub struct BenchArgs {
-    /// Repetitions of each loop (the minimum and the median are reported)
-    #[arg(long, default_value_t = 5)]
-    pub repeat: usize,
-    /// Stop time [s] (default: the scenario's, 3 orbits)
-    #[arg(long)]
-    pub stop: Option<f64>,
-    /// Folder holding the FMUs
-    #[arg(long, value_name = "DIR")]
-    pub fmu_dir: Option<std::path::PathBuf>,
-    /// Parameter overrides for the FMI loop only (the direct loop keeps the defaults)
-    #[arg(long = "set", value_name = "COMP.VAR=VALUE", hide = true)]
-    pub set: Vec<String>,
-}
 
 /// Final state of a loop, to compare the two.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,7 +34,7 @@ pub struct FinalState {
 
 /// One pass through the FMUs: instantiate, initialise, step to the end (no recording).
 /// Returns (seconds for instantiation, seconds for initialisation and stepping, final state).
-pub fn fmi_loop(plan: &SystemPlan) -> Result<(f64, f64, FinalState), crate::Error> {
+fn fmi_loop(plan: &SystemPlan, mp: Option<&MetricsPlan>) -> Result<(f64, f64, FinalState), Error> {
     let sink = LogSink::new();
     let _g = fmu_log::capture(&sink);
     let t0 = Instant::now();
@@ -54,27 +42,26 @@ pub fn fmi_loop(plan: &SystemPlan) -> Result<(f64, f64, FinalState), crate::Erro
     for c in &plan.components {
         let mut inst = Instance::new(&c.fmu, &c.name, false)?;
         for p in &c.parameters {
-            inst.set_value(&p.var, &p.value).map_err(|e| crate::Error::Run(format!("{}: {e}", c.name)))?;
+            inst.set_value(&p.var, &p.value).map_err(|e| Error::Run(format!("{}: {e}", c.name)))?;
         }
         units.push(inst);
     }
     let t_inst = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let mut s = Scheduler::new(plan.schedule.clone()).map_err(crate::Error::Run)?;
-    s.run(&mut units, &mut NoObserver).map_err(|e| crate::Error::Run(e.to_string()))?;
+    let mut s = Scheduler::new(plan.schedule.clone()).map_err(Error::Run)?;
+    s.run(&mut units, &mut NoObserver).map_err(|e| Error::Run(e.to_string()))?;
     let t_run = t1.elapsed().as_secs_f64();
-    let fin = match &plan.metrics {
-        Ok(mp) => {
-            use crate::scheduler::Unit;
+    let fin = match mp {
+        Some(mp) => {
             let mut x = vec![0.0; mp.truth_reals.len()];
-            units[mp.truth].get_real(&mp.truth_reals, &mut x).map_err(|e| crate::Error::Run(e.to_string()))?;
+            units[mp.truth].get_real(&mp.truth_reals, &mut x).map_err(|e| Error::Run(e.to_string()))?;
             let mut mode = [0];
-            units[mp.gnc].get_integer(&[mp.gnc_mode], &mut mode).map_err(|e| crate::Error::Run(e.to_string()))?;
+            units[mp.gnc].get_integer(&[mp.gnc_mode], &mut mode).map_err(|e| Error::Run(e.to_string()))?;
             FinalState { omega_bn_b_rad_s: [x[9], x[10], x[11]], h_rw_nms: x[12], mode: mode[0] }
         }
-        Err(_) => FinalState { omega_bn_b_rad_s: [f64::NAN; 3], h_rw_nms: f64::NAN, mode: 0 },
+        None => FinalState { omega_bn_b_rad_s: [f64::NAN; 3], h_rw_nms: f64::NAN, mode: 0 },
     };
-    s.terminate(&mut units).map_err(|e| crate::Error::Run(e.to_string()))?;
+    s.terminate(&mut units).map_err(|e| Error::Run(e.to_string()))?;
     Ok((t_inst, t_run, fin))
 }
 
@@ -95,7 +82,7 @@ fn measurements(s: &Sensors, o: &PlantOutputs, mag_new: bool, st_new: bool) -> M
 }
 
 /// The same loop calling the crates. `tick_ns`, `stop_tick` as in the plan (equal steps).
-pub fn direct_loop(
+fn direct_loop(
     catalogue: Arc<Catalogue>,
     seed: u64,
     tick_ns: u64,
@@ -146,74 +133,74 @@ struct NullUnit {
     bools: Vec<bool>,
 }
 
-impl crate::scheduler::Unit for NullUnit {
+impl Unit for NullUnit {
     fn name(&self) -> &str {
         &self.name
     }
-    fn enter_initialization(&mut self, _: f64, _: f64) -> Result<(), crate::scheduler::UnitError> {
+    fn enter_initialization(&mut self, _: f64, _: f64) -> Result<(), UnitError> {
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), crate::scheduler::UnitError> {
+    fn exit_initialization(&mut self) -> Result<(), UnitError> {
         Ok(())
     }
-    fn do_step(&mut self, _: f64, h: f64) -> Result<(), crate::scheduler::UnitError> {
+    fn do_step(&mut self, _: f64, h: f64) -> Result<(), UnitError> {
         self.reals[0] += h;
         Ok(())
     }
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), crate::scheduler::UnitError> {
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), UnitError> {
         for (o, &v) in out.iter_mut().zip(vrs) {
             *o = self.reals[v as usize % self.reals.len()];
         }
         Ok(())
     }
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), crate::scheduler::UnitError> {
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
         let n = self.reals.len();
         for (x, &v) in values.iter().zip(vrs) {
             self.reals[v as usize % n] = *x;
         }
         Ok(())
     }
-    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), crate::scheduler::UnitError> {
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), UnitError> {
         for (o, &v) in out.iter_mut().zip(vrs) {
             *o = self.ints[v as usize % self.ints.len()];
         }
         Ok(())
     }
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), crate::scheduler::UnitError> {
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
         let n = self.ints.len();
         for (x, &v) in values.iter().zip(vrs) {
             self.ints[v as usize % n] = *x;
         }
         Ok(())
     }
-    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), crate::scheduler::UnitError> {
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), UnitError> {
         for (o, &v) in out.iter_mut().zip(vrs) {
             *o = self.bools[v as usize % self.bools.len()];
         }
         Ok(())
     }
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), crate::scheduler::UnitError> {
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), UnitError> {
         let n = self.bools.len();
         for (x, &v) in values.iter().zip(vrs) {
             self.bools[v as usize % n] = *x;
         }
         Ok(())
     }
-    fn terminate(&mut self) -> Result<(), crate::scheduler::UnitError> {
+    fn terminate(&mut self) -> Result<(), UnitError> {
         Ok(())
     }
 }
 
 /// The scheduler alone over no-op units with the plan's links [s].
-pub fn scheduler_only(plan: &SystemPlan) -> Result<f64, crate::Error> {
+fn scheduler_only(plan: &SystemPlan) -> Result<f64, Error> {
     let mut units: Vec<NullUnit> = plan
         .components
         .iter()
         .map(|c| NullUnit { name: c.name.clone(), reals: vec![0.0; 128], ints: vec![0; 128], bools: vec![false; 128] })
         .collect();
     let t0 = Instant::now();
-    let mut s = Scheduler::new(plan.schedule.clone()).map_err(crate::Error::Run)?;
-    s.run(&mut units, &mut NoObserver).map_err(|e| crate::Error::Run(e.to_string()))?;
+    let mut s = Scheduler::new(plan.schedule.clone()).map_err(Error::Run)?;
+    s.run(&mut units, &mut NoObserver).map_err(|e| Error::Run(e.to_string()))?;
     std::hint::black_box(&units);
     Ok(t0.elapsed().as_secs_f64())
 }
@@ -224,10 +211,10 @@ fn stats(mut v: Vec<f64>) -> (f64, f64) {
 }
 
 /// Runs both loops `repeat` times and prints the comparison.
-pub fn main(a: &BenchArgs, plan: &SystemPlan) -> Result<(), crate::Error> {
+fn bench(a: &BenchArgs, plan: &SystemPlan, mp: Option<&MetricsPlan>) -> Result<(), Error> {
     let s = &plan.schedule;
     if s.periods.iter().any(|&p| p != 1) || plan.components.len() != 3 {
-        return Err(crate::Error::Config(crate::system::ConfigError(
+        return Err(Error::Config(ConfigError(
             "adcs bench compares the default system at equal steps (plant, sensors, gnc)".into(),
         )));
     }
@@ -235,9 +222,9 @@ pub fn main(a: &BenchArgs, plan: &SystemPlan) -> Result<(), crate::Error> {
         .components
         .iter()
         .find(|c| c.fmu.model_identifier == "adcs_sensors")
-        .ok_or_else(|| crate::Error::Run("the system has no adcs_sensors component".into()))?;
+        .ok_or_else(|| Error::Run("the system has no adcs_sensors component".into()))?;
     let cat_path = sensors.fmu.unpacked_dir().join("resources").join(CATALOGUE_RESOURCE_NAME);
-    let catalogue = Arc::new(Catalogue::load(&cat_path).map_err(crate::Error::Run)?);
+    let catalogue = Arc::new(Catalogue::load(&cat_path).map_err(Error::Run)?);
     let seed = plan.scenario.seed.unwrap_or(1) as u32 as u64;
     let sim_s = s.time_s(s.stop_tick);
     let n = a.repeat.max(1);
@@ -249,8 +236,8 @@ pub fn main(a: &BenchArgs, plan: &SystemPlan) -> Result<(), crate::Error> {
     let (mut fmi, mut inst, mut direct) = (Vec::new(), Vec::new(), Vec::new());
     let mut fins = None;
     for k in 0..n {
-        let (ti, tr, f1) = fmi_loop(plan)?;
-        let (td, f2) = direct_loop(catalogue.clone(), seed, s.tick_ns, s.stop_tick).map_err(crate::Error::Run)?;
+        let (ti, tr, f1) = fmi_loop(plan, mp)?;
+        let (td, f2) = direct_loop(catalogue.clone(), seed, s.tick_ns, s.stop_tick).map_err(Error::Run)?;
         eprintln!("  run {}: FMI {tr:.3} s (+ {ti:.3} s instantiation), direct {td:.3} s", k + 1);
         fmi.push(tr);
         inst.push(ti);
@@ -287,4 +274,28 @@ pub fn main(a: &BenchArgs, plan: &SystemPlan) -> Result<(), crate::Error> {
         );
     }
     Ok(())
+}
+
+/// `adcs bench`'s options, as a program of their own.
+#[derive(Parser)]
+#[command(
+    name = "adcs bench",
+    about = "Wall time of the 3-orbit mission through the FMUs, and of the same loop calling the unit crates directly"
+)]
+struct Cli {
+    #[command(flatten)]
+    args: BenchArgs,
+}
+
+fn main() -> std::process::ExitCode {
+    let a = Cli::parse().args;
+    // the embedded default system and scenario, as the direct loop reproduces them
+    let sys = SystemArgs { set: a.set.clone(), fmu_dir: a.fmu_dir.clone(), stop: a.stop, ..SystemArgs::default() };
+    match plan_of(&sys).and_then(|p| bench(&a, &p.system, p.metrics.as_ref().ok())) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("adcs: {e}");
+            std::process::ExitCode::from(1)
+        }
+    }
 }

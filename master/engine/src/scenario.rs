@@ -6,29 +6,26 @@
 //! # start_time_s = 0.0             # default: the SSD's DefaultExperiment startTime, else 0
 //! stop_time_s = 17030.0            # default: the SSD's DefaultExperiment stopTime
 //! seed = 1                         # written to every component's Integer parameter `seed`
-//! record = ["plant.omega_BN_B", "gnc.mode"]   # an array variable records all its elements
+//! record = ["body.v", "ctrl.mode"]         # an array variable records all its elements
 //! record_interval_s = 1.0
 //! # tick_s = 0.1                   # default: the GCD of the steps
-//! # order = ["plant", "sensors", "gnc"]        # default: the SSD's component order
+//! # order = ["body", "sensor", "ctrl"]      # default: the SSD's component order
 //!
 //! [step_s]                         # default: each FMU's DefaultExperiment stepSize
-//! plant = 0.1
+//! body = 0.1
 //!
 //! [parameters]                     # after the SSD's parameter values
-//! "plant.orbit_e" = 0.02
-//! "plant.omega0_BN_B" = [0.08, 0.08, 0.08]    # array → omega0_BN_B[1..3]
-//! gnc.kp = [0.04, 0.04, 0.16]      # a table per component works too
+//! "body.mass" = 2.5
+//! "body.v0" = [0.1, 0.0, 0.0]      # array → v0[1..3]
+//! ctrl.k = [0.04, 0.04, 0.16]      # a table per component works too
 //!
-//! [metrics]
-//! settling_time_s = 6500.0         # evaluation window starts at handover + this
+//! [metrics]                        # read by the tool that computes figures, not by the engine
+//! settling_time_s = 6500.0
 //! ```
 
 use crate::ssp::ParamValue;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-
-/// The default scenario of MISSION.md (3 orbits), compiled in.
-pub const DEFAULT_SCENARIO: &str = include_str!("../systems/default.toml");
 
 fn one() -> f64 {
     1.0
@@ -38,45 +35,6 @@ fn seed_parameter() -> String {
 }
 fn debug_log() -> Vec<String> {
     vec!["logEvents".into()]
-}
-
-/// Which components play the plant and the GNC for the mission figures, and how the figures
-/// are evaluated.
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct MetricsConfig {
-    /// Compute the mission figures (needs the variables listed in `crate::system`).
-    pub enabled: bool,
-    /// The component that gives the truth (`A_BN`, `omega_BN_B`, `h_rw`, `m_applied`, …).
-    pub truth: String,
-    /// The component that gives the estimate and the mode (`A_BN_est`, `omega_BN_B_est`, `mode`).
-    pub gnc: String,
-    /// Time after the handover before the pointing figures are evaluated [s].
-    pub settling_time_s: f64,
-    /// Sampling interval of the figures; default: every common communication point of the
-    /// two components (0.1 s in the default loop) [s].
-    pub sample_interval_s: Option<f64>,
-    /// Detumbling threshold on the true ‖ω‖ [rad/s].
-    pub detumble_rate_rad_s: f64,
-    /// The `mode` value of POINTING.
-    pub pointing_mode: i32,
-    /// Orbital period [s]; default: from the truth component's `orbit_a`.
-    pub orbit_period_s: Option<f64>,
-}
-
-impl Default for MetricsConfig {
-    fn default() -> Self {
-        MetricsConfig {
-            enabled: true,
-            truth: "plant".into(),
-            gnc: "gnc".into(),
-            settling_time_s: 6500.0,
-            sample_interval_s: None,
-            detumble_rate_rad_s: 0.05,
-            pointing_mode: 2,
-            orbit_period_s: None,
-        }
-    }
 }
 
 /// A scenario as read (see the module documentation for the format).
@@ -107,8 +65,10 @@ pub struct Scenario {
     pub record_interval_s: f64,
     #[serde(default)]
     pub parameters: toml::Table,
+    /// The `[metrics]` table: the settings of the figures a tool computes from the run (its
+    /// [`crate::run::Probe`]); the engine passes it through unread, and the tool checks it.
     #[serde(default)]
-    pub metrics: MetricsConfig,
+    pub metrics: toml::Table,
     /// Debug log categories switched on in every unit that declares them.
     #[serde(default = "debug_log")]
     pub debug_log: Vec<String>,
@@ -130,10 +90,6 @@ impl Scenario {
     /// Parses a scenario; `file` names it in messages.
     pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
         toml::from_str(text).map_err(|e| ScenarioError(format!("invalid scenario {file}: {e}")))
-    }
-
-    pub fn default_mission() -> Scenario {
-        Scenario::parse(DEFAULT_SCENARIO, "<embedded default scenario>").expect("the embedded scenario parses")
     }
 
     /// The parameter overrides as (component, variable, TOML value), in key order. Keys are
@@ -220,35 +176,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_default_scenario_is_the_mission() {
-        let s = Scenario::default_mission();
-        assert_eq!(s.stop_time_s, Some(17030.0));
-        assert_eq!(s.step_s.get("plant"), Some(&0.1));
-        assert_eq!(s.step_s.get("sensors"), Some(&0.1));
-        assert_eq!(s.step_s.get("gnc"), Some(&0.1));
-        assert_eq!(s.metrics.settling_time_s, 6500.0);
-        assert!(s.record.iter().any(|r| r == "plant.omega_BN_B"));
-    }
-
-    #[test]
     fn parameters_in_both_forms() {
         let s = Scenario::parse(
             r#"
             [parameters]
-            "plant.orbit_e" = 0.01
-            gnc.kp = [1, 2, 3]
-            [parameters.sensors]
-            "mag_bias0[1]" = 1e-7
+            "body.mass" = 0.01
+            ctrl.k = [1, 2, 3]
+            [parameters.sensor]
+            "bias[1]" = 1e-7
             "#,
             "t.toml",
         )
         .unwrap();
         let e = s.parameter_entries().unwrap();
         assert_eq!(e.len(), 3);
-        assert_eq!(e[0], ("gnc".into(), "kp".into(), toml::Value::Array(vec![1.into(), 2.into(), 3.into()])));
-        assert_eq!(e[1].1, "orbit_e");
-        assert_eq!(e[2], ("sensors".into(), "mag_bias0[1]".into(), toml::Value::Float(1e-7)));
-        assert!(Scenario::parse("[parameters]\norbit_e = 1.0", "t").unwrap().parameter_entries().is_err());
+        assert_eq!(e[0], ("ctrl".into(), "k".into(), toml::Value::Array(vec![1.into(), 2.into(), 3.into()])));
+        assert_eq!(e[1].1, "mass");
+        assert_eq!(e[2], ("sensor".into(), "bias[1]".into(), toml::Value::Float(1e-7)));
+        assert!(Scenario::parse("[parameters]\nmass = 1.0", "t").unwrap().parameter_entries().is_err());
     }
 
     #[test]
@@ -257,22 +202,21 @@ mod tests {
         assert!(e.0.contains("invalid scenario t.toml") && e.0.contains("stop_time"), "{e}");
         let e = Scenario::parse("stop_time_s = \"long\"", "t.toml").unwrap_err();
         assert!(e.0.contains("stop_time_s"), "{e}");
-        assert!(Scenario::parse("[metrics]\nsettle = 3", "t").is_err());
+        // the [metrics] table is the tool's: kept as it is, unread
+        let s = Scenario::parse("[metrics]\nsettle = 3", "t").unwrap();
+        assert_eq!(s.metrics["settle"].as_integer(), Some(3));
     }
 
     #[test]
     fn set_arguments() {
-        assert_eq!(
-            parse_set("plant.orbit_e=0.01").unwrap(),
-            ("plant".into(), "orbit_e".into(), toml::Value::Float(0.01))
-        );
-        assert_eq!(parse_set("sensors.seed = 7").unwrap().2, toml::Value::Integer(7));
-        assert_eq!(parse_set("plant.gravity_gradient=false").unwrap().2, toml::Value::Boolean(false));
-        assert_eq!(parse_set("plant.omega0_BN_B=[0.1,0,0]").unwrap().2.as_array().unwrap().len(), 3);
+        assert_eq!(parse_set("body.mass=0.01").unwrap(), ("body".into(), "mass".into(), toml::Value::Float(0.01)));
+        assert_eq!(parse_set("sensor.seed = 7").unwrap().2, toml::Value::Integer(7));
+        assert_eq!(parse_set("body.drag=false").unwrap().2, toml::Value::Boolean(false));
+        assert_eq!(parse_set("body.v0=[0.1,0,0]").unwrap().2.as_array().unwrap().len(), 3);
         assert_eq!(parse_set("x.name=hello").unwrap().2, toml::Value::String("hello".into()));
-        assert_eq!(parse_set("plant.A0_BN[1,1]=1").unwrap().1, "A0_BN[1,1]");
-        assert!(parse_set("orbit_e=0.01").unwrap_err().contains("names no component"));
-        assert!(parse_set("plant.orbit_e").unwrap_err().contains("expected component.variable=value"));
+        assert_eq!(parse_set("body.R0[1,1]=1").unwrap().1, "R0[1,1]");
+        assert!(parse_set("mass=0.01").unwrap_err().contains("names no component"));
+        assert!(parse_set("body.mass").unwrap_err().contains("expected component.variable=value"));
     }
 
     #[test]

@@ -17,21 +17,21 @@
 //! the stop time. After all units have stepped, the observer sees every unit at the end of
 //! the base step.
 //!
-//! # Delays this implies (the default order plant → sensors → GNC, equal steps h)
-//! - plant → sensors and sensors → GNC: none. The sensors step over [t, t+h] with the plant's
-//!   outputs at t+h already set (the sensors take them as the truth at t+h); the GNC steps
-//!   with the measurements at t+h.
-//! - GNC → plant: one communication step in the schedule. The command the GNC computes at
-//!   the end of its step [t−h, t] (from the measurements at t) is set on the plant before
-//!   the plant's step [t, t+h] and held over it. The command therefore reaches the plant at
+//! # Delays this implies (a loop plant → sensor → controller in this order, equal steps h)
+//! - plant → sensor and sensor → controller: none. The sensor steps over [t, t+h] with the
+//!   plant's outputs at t+h already set (it takes them as the truth at t+h); the controller
+//!   steps with the measurements at t+h.
+//! - controller → plant: one communication step in the schedule. The command the controller
+//!   computes at the end of its step [t−h, t] (from the measurements at t) is set on the plant
+//!   before the plant's step [t, t+h] and held over it. The command therefore reaches the plant at
 //!   the instant of the measurements it comes from (zero latency plus a zero-order hold), and
 //!   is computed one step before the plant step that uses it.
 //!
 //! # Initialisation
 //! Every unit enters initialisation mode; then, in the order, each unit exits it and its
-//! outputs are set on all the units they feed before the next unit exits. With the default
-//! order the sensors exit initialisation with the plant's state at t = 0, the GNC with the
-//! sensors' first sample, and the plant receives the GNC's first command.
+//! outputs are set on all the units they feed before the next unit exits. In the loop above
+//! the sensor exits initialisation with the plant's state at t = 0, the controller with the
+//! sensor's first sample, and the plant receives the controller's first command.
 
 use std::fmt;
 
@@ -533,7 +533,7 @@ mod tests {
         Link { src, dst, real: Transfer::new(vec![(1, 0)]), ..Default::default() }
     }
 
-    /// A → B → C → A (a loop like plant → sensors → GNC → plant), periods given.
+    /// A → B → C → A (a loop like plant → sensor → controller → plant), periods given.
     fn ring(periods: [u64; 3], stop_tick: u64, tick_ns: u64) -> (Scheduler, Vec<Mock>, CallLog) {
         let log: CallLog = Rc::new(RefCell::new(Vec::new()));
         let units = vec![Mock::new("A", 0.0, &log), Mock::new("B", 1.0, &log), Mock::new("C", 1.0, &log)];
@@ -612,7 +612,7 @@ mod tests {
     }
 
     /// Truth: with equal steps (the default loop), the plant's step [t, t+h] is driven by the
-    /// command the GNC computed at the end of its step [t−h, t]: one step in the schedule.
+    /// command the controller computed at the end of its step [t−h, t]: one step in the schedule.
     #[test]
     fn equal_rates_feedback_is_one_step() {
         let (mut s, mut units, log) = ring([1, 1, 1], 5, TICK_NS);

@@ -600,9 +600,21 @@ pub enum Origin {
     File(PathBuf),
     /// An `.ssp` archive unpacked into a temporary folder: sources relative to its root.
     Archive { archive: PathBuf, dir: std::sync::Arc<tempfile::TempDir> },
-    /// The default system compiled into the binary; treated as the file
-    /// `ROOT/master/systems/adcs_default.ssd` (see [`crate::system::locate_default_root`]).
-    Embedded,
+    /// A system compiled into a tool (see [`parse_embedded`]).
+    Embedded(Embedded),
+}
+
+/// A system description compiled into a tool: how the reports name it and where its component
+/// sources are resolved.
+#[derive(Clone, Debug)]
+pub struct Embedded {
+    /// How reports name the system, e.g. `embedded default (systems/x.ssd)`.
+    pub label: String,
+    /// The path the SSD is taken to have: its sources are resolved relative to its folder.
+    /// `Err` says why the tool could not place it (the message of a component's error).
+    pub treated_as: Result<PathBuf, String>,
+    /// Appended to the error of an FMU file that does not exist (how to make it).
+    pub missing_fmu_hint: String,
 }
 
 /// An SSD and where it came from.
@@ -611,11 +623,6 @@ pub struct LoadedSsd {
     pub ssd: Ssd,
     pub origin: Origin,
 }
-
-/// The default system of the repository, compiled in.
-pub const DEFAULT_SSD: &str = include_str!("../systems/adcs_default.ssd");
-/// Where the embedded default SSD lives, relative to the repository root.
-pub const DEFAULT_SSD_REPO_PATH: &str = "master/systems/adcs_default.ssd";
 
 /// Reads an `.ssd` file, or an `.ssp` archive (unpacked; its `SystemStructure.ssd` is read).
 pub fn load(path: &Path) -> Result<LoadedSsd, SspError> {
@@ -629,7 +636,7 @@ pub fn load(path: &Path) -> Result<LoadedSsd, SspError> {
         let f = std::fs::File::open(path).map_err(|x| e(format!("cannot open: {x}")))?;
         let mut zip = zip::ZipArchive::new(f).map_err(|x| e(format!("not a zip archive: {x}")))?;
         let dir = tempfile::Builder::new()
-            .prefix("adcs-ssp-")
+            .prefix("cosim-ssp-")
             .tempdir()
             .map_err(|x| e(format!("cannot make a temporary folder: {x}")))?;
         zip.extract(dir.path()).map_err(|x| e(format!("cannot unpack: {x}")))?;
@@ -646,10 +653,11 @@ pub fn load(path: &Path) -> Result<LoadedSsd, SspError> {
     }
 }
 
-/// The embedded default system.
-pub fn load_default() -> Result<LoadedSsd, SspError> {
-    let ssd = parse_ssd(DEFAULT_SSD, "<embedded default>", None)?;
-    Ok(LoadedSsd { ssd, origin: Origin::Embedded })
+/// A system description compiled into a tool: `text` is parsed as the file `file` (for
+/// messages), its sources resolved as `embedded` says.
+pub fn parse_embedded(text: &str, file: &str, embedded: Embedded) -> Result<LoadedSsd, SspError> {
+    let ssd = parse_ssd(text, file, None)?;
+    Ok(LoadedSsd { ssd, origin: Origin::Embedded(embedded) })
 }
 
 /// Parameter values of a component, the last of each name.
@@ -733,18 +741,6 @@ mod tests {
         assert_eq!(ssd.components[1].connectors[1].ty, None);
         assert_eq!(ssd.connections.len(), 3);
         assert_eq!(ssd.connections[2].to_string(), "b.y → a.u");
-    }
-
-    #[test]
-    fn the_default_system_parses() {
-        let d = load_default().unwrap().ssd;
-        let names: Vec<&str> = d.components.iter().map(|c| c.name.as_str()).collect();
-        assert_eq!(names, ["plant", "sensors", "gnc"]);
-        // plant.A_BN (9) + b_B (3) → sensors; 9 sensor reals + valid + st_n + 24 star reals
-        // (+ 2 sequence counters) → gnc; h_rw + r_N (4) → gnc; m_cmd + rw_torque_cmd (4) → plant
-        let n = d.connections.len();
-        assert!(n == 12 + 1 + 3 + 1 + 24 + 4 + 4 || n == 12 + 1 + 3 + 1 + 24 + 4 + 4 + 2, "{n}");
-        assert!(d.connections.iter().all(|c| c.start_connector == c.end_connector), "connected by equal names");
     }
 
     #[test]

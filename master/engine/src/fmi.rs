@@ -152,7 +152,7 @@ impl Fmu {
         let mut zip = zip::ZipArchive::new(f).map_err(|e| err(format!("not an FMU: not a zip archive ({e})")))?;
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fmu");
         let dir = tempfile::Builder::new()
-            .prefix(&format!("adcs-{stem}-"))
+            .prefix(&format!("cosim-{stem}-"))
             .tempdir()
             .map_err(|e| err(format!("cannot make a temporary folder: {e}")))?;
         zip.extract(dir.path()).map_err(|e| err(format!("cannot unpack: {e}")))?;

@@ -1,4 +1,4 @@
-//! `adcs analyze`: the linear design of the pointing loop (seed §7.1), per axis, from the GNC
+//! `adcs-analyze`, run by `adcs analyze` (see `adcs_master::tools`): the linear design of the pointing loop (seed §7.1), per axis, from the GNC
 //! crate's [`adcs_gnc::loop_analysis`]: Bode diagrams of L, S, T, a Nyquist diagram of L, and
 //! the gain and phase margins and the bandwidth.
 //!
@@ -8,29 +8,16 @@
 //! from t: d = 0 and the ZOH alone adds its lag of T/2 (`--delay` changes d; the table also
 //! shows d = T, a full step, for comparison).
 
-use crate::plots::{svg, Axis, Panel, Series, COLORS, GREY, RED};
-use crate::report::num;
 use adcs_gnc::{loop_analysis, GncParams, LoopAnalysis};
+use adcs_master::plots::{svg, Axis, Panel, Series, COLORS, GREY, RED};
+use adcs_master::report::num;
+use adcs_master::tools::AnalyzeArgs;
+use adcs_master::Error;
+use clap::Parser;
+use cosim::scenario::{expand_value, parse_set};
+use cosim::ssp::ParamValue;
 use serde_json::json;
 use std::fmt::Write as _;
-use std::path::PathBuf;
-
-/// Options of `adcs analyze`.
-#[derive(clap::Args, Clone, Debug)]
-pub struct AnalyzeArgs {
-    /// Output folder
-    #[arg(long, default_value = "out/analyze")]
-    pub out: PathBuf,
-    /// GNC sample time T (its communication step) [s]
-    #[arg(long, default_value_t = 0.1)]
-    pub sample_time: f64,
-    /// Pure loop delay d beyond the zero-order hold [s]
-    #[arg(long, default_value_t = 0.0)]
-    pub delay: f64,
-    /// Gains and inertia instead of the GNC defaults: gnc.kp=[..], gnc.kd=[..], gnc.J=[[..],..]
-    #[arg(long = "set", value_name = "gnc.VAR=VALUE")]
-    pub set: Vec<String>,
-}
 
 /// Per-axis values: inertia, kp, kd.
 type AxisValues = ([f64; 3], [f64; 3], [f64; 3]);
@@ -42,14 +29,14 @@ fn gains(a: &AnalyzeArgs) -> Result<AxisValues, String> {
     let mut kp = [p.kp.x, p.kp.y, p.kp.z];
     let mut kd = [p.kd.x, p.kd.y, p.kd.z];
     for s in &a.set {
-        let (comp, var, value) = crate::scenario::parse_set(s)?;
+        let (comp, var, value) = parse_set(s)?;
         if comp != "gnc" {
             return Err(format!("--set {s}: adcs analyze takes gnc.kp, gnc.kd and gnc.J"));
         }
-        for (name, v) in crate::scenario::expand_value(&var, &value)? {
+        for (name, v) in expand_value(&var, &value)? {
             let x = match v {
-                crate::ssp::ParamValue::Real(x) => x,
-                crate::ssp::ParamValue::Integer(x) => x as f64,
+                ParamValue::Real(x) => x,
+                ParamValue::Integer(x) => x as f64,
                 _ => return Err(format!("--set {s}: `{name}` needs a number")),
             };
             let idx =
@@ -97,13 +84,13 @@ fn db(z: &num_complex::Complex64) -> f64 {
 }
 
 /// Runs the analysis, writes the plots and tables, prints the margins.
-pub fn main(a: &AnalyzeArgs) -> Result<(), crate::Error> {
-    let (j, kp, kd) = gains(a).map_err(crate::Error::Run)?;
+fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
+    let (j, kp, kd) = gains(a).map_err(Error::Run)?;
     let t = a.sample_time;
     if !(t > 0.0 && a.delay >= 0.0) {
-        return Err(crate::Error::Run(format!("sample time {t} s and delay {} s: need T > 0, d ≥ 0", a.delay)));
+        return Err(Error::Run(format!("sample time {t} s and delay {} s: need T > 0, d ≥ 0", a.delay)));
     }
-    std::fs::create_dir_all(&a.out).map_err(|e| crate::Error::Io(format!("cannot create {}: {e}", a.out.display())))?;
+    std::fs::create_dir_all(&a.out).map_err(|e| Error::Io(format!("cannot create {}: {e}", a.out.display())))?;
     let w_max = 0.999 * std::f64::consts::PI / t;
     let n = 800;
     let w_min = 1e-4;
@@ -188,8 +175,7 @@ pub fn main(a: &AnalyzeArgs) -> Result<(), crate::Error> {
         pp.hlines.push((-180.0, "−180°".into(), RED));
         pp.vlines.push((la.crossover_rad_s, String::new(), GREY));
         files.push(
-            svg(&a.out.join(format!("bode_axis{}.svg", i + 1)), (1000, 800), 2, 1, &[pm, pp])
-                .map_err(crate::Error::Io)?,
+            svg(&a.out.join(format!("bode_axis{}.svg", i + 1)), (1000, 800), 2, 1, &[pm, pp]).map_err(Error::Io)?,
         );
         // Nyquist of L near −1, with the unit circle
         let win = 3.0;
@@ -218,10 +204,7 @@ pub fn main(a: &AnalyzeArgs) -> Result<(), crate::Error> {
         pn.series.push(Series { label: "ω < 0".into(), points: mirror, color: COLORS[5] });
         pn.series.push(Series { label: "unit circle".into(), points: circle, color: GREY });
         pn.marks.push((-1.0, 0.0, "−1".into(), RED));
-        files.push(
-            svg(&a.out.join(format!("nyquist_axis{}.svg", i + 1)), (700, 700), 1, 1, &[pn])
-                .map_err(crate::Error::Io)?,
-        );
+        files.push(svg(&a.out.join(format!("nyquist_axis{}.svg", i + 1)), (700, 700), 1, 1, &[pn]).map_err(Error::Io)?);
     }
     let _ = writeln!(
         md,
@@ -232,14 +215,35 @@ pub fn main(a: &AnalyzeArgs) -> Result<(), crate::Error> {
         let _ = writeln!(md, "![{name}]({name})\n");
     }
     let mdp = a.out.join("analysis.md");
-    std::fs::write(&mdp, md).map_err(|e| crate::Error::Io(format!("cannot write {}: {e}", mdp.display())))?;
+    std::fs::write(&mdp, md).map_err(|e| Error::Io(format!("cannot write {}: {e}", mdp.display())))?;
     let jp = a.out.join("analysis.json");
     let text = serde_json::to_string_pretty(&json!({ "axes": axes_json })).expect("plain JSON");
-    std::fs::write(&jp, text + "\n").map_err(|e| crate::Error::Io(format!("cannot write {}: {e}", jp.display())))?;
+    std::fs::write(&jp, text + "\n").map_err(|e| Error::Io(format!("cannot write {}: {e}", jp.display())))?;
     println!(
         "report: {}   plots: bode_axis{{1,2,3}}.svg, nyquist_axis{{1,2,3}}.svg in {}",
         mdp.display(),
         a.out.display()
     );
     Ok(())
+}
+
+/// `adcs analyze`'s options, as a program of their own.
+#[derive(Parser)]
+#[command(
+    name = "adcs analyze",
+    about = "Linear design of the pointing loop: Bode of L, S, T and Nyquist per axis, with the margins"
+)]
+struct Cli {
+    #[command(flatten)]
+    args: AnalyzeArgs,
+}
+
+fn main() -> std::process::ExitCode {
+    match analyze(&Cli::parse().args) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("adcs: {e}");
+            std::process::ExitCode::from(1)
+        }
+    }
 }

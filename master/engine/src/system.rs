@@ -8,12 +8,9 @@
 //!
 //! # Where the FMUs are
 //! A component's `source` is a URI reference relative to the SSD: to the folder of an `.ssd`
-//! file, to the root of an `.ssp` archive. The embedded default system is treated as the file
-//! `ROOT/master/systems/adcs_default.ssd`, its sources being `../../target/fmu/<unit>.fmu`,
-//! where ROOT is the first folder that has a `target/fmu/` sub-folder among: the current
-//! folder and its ancestors, then the folders above the `adcs` executable (which lives in
-//! `ROOT/target/<profile>/`). `--fmu-dir DIR` overrides all of this: every component's FMU is
-//! then `DIR/<file name of its source>`.
+//! file, to the root of an `.ssp` archive, to the folder of the path a system compiled into a
+//! tool is taken to have ([`ssp::Embedded`]). [`BuildOptions::fmu_dir`] overrides all of this:
+//! every component's FMU is then `DIR/<file name of its source>`.
 
 use crate::fmi::{Fmu, Variable};
 use crate::scenario::{expand_value, Scenario};
@@ -79,28 +76,6 @@ pub struct RecordVar {
     pub column: String,
 }
 
-/// The variables the mission figures read, and where the limits come from.
-#[derive(Clone, Debug, PartialEq)]
-pub struct MetricsPlan {
-    pub truth: usize,
-    pub gnc: usize,
-    /// Truth: A_BN[1,1..3,3], omega_BN_B[1..3], h_rw, m_applied[1..3], rw_torque_applied (17).
-    pub truth_reals: Vec<u32>,
-    /// GNC: A_BN_est[1,1..3,3], omega_BN_B_est[1..3] (12).
-    pub gnc_reals: Vec<u32>,
-    pub gnc_mode: u32,
-    pub every_ticks: u64,
-    /// Optional parameter value references read after initialisation for the limits.
-    pub truth_orbit_a: Option<u32>,
-    pub truth_mtq_max: Option<u32>,
-    pub truth_rw_h_max: Option<u32>,
-    pub truth_rw_inertia: Option<u32>,
-    pub truth_rw_speed_max: Option<u32>,
-    /// The GNC's A_BN_target[1,1..3,3], when it has one (else the target is the identity).
-    pub gnc_target: Option<Vec<u32>>,
-    pub gnc_handover_rate: Option<u32>,
-}
-
 /// A checked system and scenario: what [`crate::run`] executes.
 #[derive(Clone, Debug)]
 pub struct SystemPlan {
@@ -111,8 +86,6 @@ pub struct SystemPlan {
     pub schedule: Schedule,
     pub record: Vec<RecordVar>,
     pub record_every_ticks: u64,
-    /// The mission figures' plan, or why there are none.
-    pub metrics: Result<MetricsPlan, String>,
     pub scenario: Scenario,
     /// Inputs that no connection drives (they keep their start values).
     pub unconnected_inputs: Vec<String>,
@@ -178,28 +151,6 @@ pub struct BuildOptions {
     pub seed: Option<i64>,
 }
 
-/// The folder the embedded default SSD is taken to be in (see the module documentation).
-pub fn locate_default_root() -> Result<PathBuf, Vec<PathBuf>> {
-    let mut looked = Vec::new();
-    let mut candidates: Vec<PathBuf> = Vec::new();
-    if let Ok(cwd) = std::env::current_dir() {
-        candidates.extend(cwd.ancestors().map(Path::to_path_buf));
-    }
-    if let Ok(exe) = std::env::current_exe() {
-        if let Some(dir) = exe.parent() {
-            candidates.extend(dir.ancestors().map(Path::to_path_buf));
-        }
-    }
-    for c in candidates {
-        let t = c.join("target").join("fmu");
-        if t.is_dir() {
-            return Ok(c);
-        }
-        looked.push(t);
-    }
-    Err(looked)
-}
-
 /// The path of a component's FMU (see the module documentation for the rule).
 pub fn fmu_path(origin: &Origin, source: &str, fmu_dir: Option<&Path>) -> Result<PathBuf, String> {
     if let Some(dir) = fmu_dir {
@@ -210,16 +161,9 @@ pub fn fmu_path(origin: &Origin, source: &str, fmu_dir: Option<&Path>) -> Result
     match origin {
         Origin::File(p) => ssp::resolve_source(p.parent().unwrap_or(Path::new(".")), source),
         Origin::Archive { dir, .. } => ssp::resolve_source(dir.path(), source),
-        Origin::Embedded => {
-            let root = locate_default_root().map_err(|looked| {
-                format!(
-                    "the FMUs of the default system were not found: no target/fmu folder in {}; build them with \
-                     scripts/build-fmus, or pass --fmu-dir DIR",
-                    looked.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
-                )
-            })?;
-            let ssd_dir = root.join(ssp::DEFAULT_SSD_REPO_PATH);
-            ssp::resolve_source(ssd_dir.parent().expect("a file path"), source)
+        Origin::Embedded(e) => {
+            let ssd_path = e.treated_as.as_ref().map_err(String::clone)?;
+            ssp::resolve_source(ssd_path.parent().unwrap_or(Path::new(".")), source)
         }
     }
 }
@@ -251,7 +195,7 @@ fn whole_ns(x_s: f64) -> Option<u64> {
 }
 
 /// `x_ns / tick_ns` when it is a whole number.
-fn whole_multiple(x_ns: f64, tick_ns: u64) -> Option<u64> {
+pub fn whole_multiple(x_ns: f64, tick_ns: u64) -> Option<u64> {
     whole(x_ns / tick_ns as f64)
 }
 
@@ -263,7 +207,7 @@ fn gcd(a: u64, b: u64) -> u64 {
     }
 }
 
-fn lcm(a: u64, b: u64) -> u64 {
+pub fn lcm(a: u64, b: u64) -> u64 {
     a / gcd(a, b) * b
 }
 
@@ -305,15 +249,67 @@ fn check_setting(comp: &str, fmu: &Fmu, var: &str, value: &ParamValue, what: &st
     Ok(v.clone())
 }
 
-/// Checks everything and builds the plan (see the module documentation).
+/// Checks everything and builds the plan (see the module documentation), in this order: the
+/// FMUs, the connectors, the connections, the scenario's names, the parameters, the time
+/// grid, the order, the recorded variables.
 pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Result<SystemPlan, crate::Error> {
     let ssd = &loaded.ssd;
     let ssd_label = match &loaded.origin {
         Origin::File(p) => p.display().to_string(),
         Origin::Archive { archive, .. } => archive.display().to_string(),
-        Origin::Embedded => format!("embedded default ({})", ssp::DEFAULT_SSD_REPO_PATH),
+        Origin::Embedded(e) => e.label.clone(),
     };
-    // 1. the FMUs, each file opened once
+    let fmus = open_fmus(loaded, opts)?;
+    let index: HashMap<&str, usize> = ssd.components.iter().enumerate().map(|(k, c)| (c.name.as_str(), k)).collect();
+    check_connectors(ssd, &fmus)?;
+    let (links, unconnected_inputs) = links_of(ssd, &fmus, &index)?;
+    check_scenario_names(ssd, scenario, &index)?;
+    let params = parameters(ssd, &fmus, &index, scenario, opts)?;
+    let grid = time_grid(ssd, &fmus, scenario, opts)?;
+    let order = order_of(ssd, scenario, &index)?;
+    let (record, record_every_ticks) = recorded(ssd, &fmus, &index, scenario, grid.tick_ns)?;
+
+    let components = ssd
+        .components
+        .iter()
+        .zip(fmus)
+        .zip(params)
+        .zip(&grid.steps)
+        .map(|(((c, fmu), parameters), &step_s)| {
+            let declared = fmu.log_categories();
+            let debug_categories = scenario.debug_log.iter().filter(|d| declared.contains(d)).cloned().collect();
+            ComponentPlan { name: c.name.clone(), fmu, step_s, parameters, debug_categories }
+        })
+        .collect();
+    let mut scenario = scenario.clone();
+    scenario.start_time_s = Some(grid.start_s);
+    scenario.stop_time_s = Some(grid.stop_s);
+    if let Some(s) = opts.seed {
+        scenario.seed = Some(s);
+    }
+    Ok(SystemPlan {
+        name: ssd.name.clone(),
+        ssd_label,
+        components,
+        schedule: Schedule {
+            tick_ns: grid.tick_ns,
+            start_s: grid.start_s,
+            stop_tick: grid.stop_tick,
+            periods: grid.periods,
+            order,
+            links,
+        },
+        record,
+        record_every_ticks,
+        scenario,
+        unconnected_inputs,
+        connection_count: ssd.connections.len(),
+    })
+}
+
+/// The FMU of each component, each file opened once.
+fn open_fmus(loaded: &LoadedSsd, opts: &BuildOptions) -> Result<Vec<Arc<Fmu>>, crate::Error> {
+    let ssd = &loaded.ssd;
     let mut opened: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
     let mut fmus = Vec::new();
     for c in &ssd.components {
@@ -334,8 +330,8 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
             None => {
                 let f = Fmu::open(&path).map_err(|mut e| {
                     e.message = format!("{} (component `{}`)", e.message, c.name);
-                    if matches!(loaded.origin, Origin::Embedded) && !path.exists() {
-                        e.message.push_str("; build the FMUs with scripts/build-fmus, or pass --fmu-dir DIR");
+                    if let (Origin::Embedded(emb), false) = (&loaded.origin, path.exists()) {
+                        e.message.push_str(&emb.missing_fmu_hint);
                     }
                     e
                 })?;
@@ -345,10 +341,12 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         };
         fmus.push(fmu);
     }
-    let index: HashMap<&str, usize> = ssd.components.iter().enumerate().map(|(k, c)| (c.name.as_str(), k)).collect();
+    Ok(fmus)
+}
 
-    // 2. connectors against the model descriptions
-    for (c, fmu) in ssd.components.iter().zip(&fmus) {
+/// Every connector is a variable of its FMU, of the declared causality and type.
+fn check_connectors(ssd: &ssp::Ssd, fmus: &[Arc<Fmu>]) -> Result<(), crate::Error> {
+    for (c, fmu) in ssd.components.iter().zip(fmus) {
         for k in &c.connectors {
             let v = fmu.variable(&k.name).ok_or_else(|| {
                 ConfigError(format!(
@@ -379,9 +377,18 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         }
     }
 
-    // 3. connections → links
-    /// (source vr, destination vr) pairs of one link: Real, Integer, Boolean.
-    type Pairs = (Vec<(u32, u32)>, Vec<(u32, u32)>, Vec<(u32, u32)>);
+    Ok(())
+}
+
+/// (source vr, destination vr) pairs of one link: Real, Integer, Boolean.
+type Pairs = (Vec<(u32, u32)>, Vec<(u32, u32)>, Vec<(u32, u32)>);
+
+/// The connections as links between components, and the inputs that no connection drives.
+fn links_of(
+    ssd: &ssp::Ssd,
+    fmus: &[Arc<Fmu>],
+    index: &HashMap<&str, usize>,
+) -> Result<(Vec<Link>, Vec<String>), crate::Error> {
     let mut links: BTreeMap<(usize, usize), Pairs> = BTreeMap::new();
     let mut driven: Vec<(usize, String)> = Vec::new();
     for conn in &ssd.connections {
@@ -436,7 +443,7 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         })
         .collect();
     let mut unconnected_inputs = Vec::new();
-    for (k, (c, fmu)) in ssd.components.iter().zip(&fmus).enumerate() {
+    for (k, (c, fmu)) in ssd.components.iter().zip(fmus).enumerate() {
         for v in fmu.variables.iter().filter(|v| v.causality == Causality::Input) {
             if !driven.iter().any(|(b, n)| *b == k && *n == v.name) {
                 unconnected_inputs.push(format!("{}.{}", c.name, v.name));
@@ -444,7 +451,11 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         }
     }
 
-    // 4. scenario names
+    Ok((links, unconnected_inputs))
+}
+
+/// Every component the scenario names exists.
+fn check_scenario_names(ssd: &ssp::Ssd, scenario: &Scenario, index: &HashMap<&str, usize>) -> Result<(), crate::Error> {
     for name in scenario.step_s.keys() {
         if !index.contains_key(name.as_str()) {
             return cfg(format!(
@@ -454,7 +465,17 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         }
     }
 
-    // 5. parameters: SSD, scenario, --set, seed
+    Ok(())
+}
+
+/// The parameter values of each component, in order: the SSD's, the scenario's, `--set`, the seed.
+fn parameters(
+    ssd: &ssp::Ssd,
+    fmus: &[Arc<Fmu>],
+    index: &HashMap<&str, usize>,
+    scenario: &Scenario,
+    opts: &BuildOptions,
+) -> Result<Vec<Vec<ParamSetting>>, crate::Error> {
     let mut params: Vec<Vec<ParamSetting>> = vec![Vec::new(); fmus.len()];
     fn put(params: &mut [Vec<ParamSetting>], k: usize, s: ParamSetting) {
         let list = &mut params[k];
@@ -497,9 +518,27 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         }
     }
 
-    // 6. steps, tick, stop
+    Ok(params)
+}
+
+/// Each component's step, the tick, the start and stop times, in ticks.
+struct TimeGrid {
+    steps: Vec<f64>,
+    tick_ns: u64,
+    periods: Vec<u64>,
+    start_s: f64,
+    stop_s: f64,
+    stop_tick: u64,
+}
+
+fn time_grid(
+    ssd: &ssp::Ssd,
+    fmus: &[Arc<Fmu>],
+    scenario: &Scenario,
+    opts: &BuildOptions,
+) -> Result<TimeGrid, crate::Error> {
     let mut steps = Vec::new();
-    for (c, fmu) in ssd.components.iter().zip(&fmus) {
+    for (c, fmu) in ssd.components.iter().zip(fmus) {
         let h = scenario.step_s.get(&c.name).copied().or_else(|| fmu.default_step_s()).ok_or_else(|| {
             ConfigError(format!(
                 "component `{}`: no communication step; set [step_s] {} = … in the scenario",
@@ -560,9 +599,13 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         }
     }
 
-    // 7. order
-    let order: Vec<usize> = match &scenario.order {
-        None => (0..fmus.len()).collect(),
+    Ok(TimeGrid { steps, tick_ns, periods, start_s, stop_s, stop_tick })
+}
+
+/// The order in which the components step (the scenario's, else the SSD's).
+fn order_of(ssd: &ssp::Ssd, scenario: &Scenario, index: &HashMap<&str, usize>) -> Result<Vec<usize>, crate::Error> {
+    Ok(match &scenario.order {
+        None => (0..ssd.components.len()).collect(),
         Some(o) => {
             let mut v = Vec::new();
             for n in o {
@@ -574,14 +617,23 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
                 }
                 v.push(k);
             }
-            if v.len() != fmus.len() {
+            if v.len() != ssd.components.len() {
                 return cfg(format!("scenario order: it must list every component once ({})", names(ssd)));
             }
             v
         }
-    };
+    })
+}
 
-    // 8. recorded variables
+/// The recorded columns and the recording interval in ticks.
+fn recorded(
+    ssd: &ssp::Ssd,
+    fmus: &[Arc<Fmu>],
+    index: &HashMap<&str, usize>,
+    scenario: &Scenario,
+    tick_ns: u64,
+) -> Result<(Vec<RecordVar>, u64), crate::Error> {
+    let tick_s = tick_ns as f64 / 1e9;
     let mut record = Vec::new();
     for r in &scenario.record {
         let (comp, var) =
@@ -624,39 +676,7 @@ pub fn build(loaded: &LoadedSsd, scenario: &Scenario, opts: &BuildOptions) -> Re
         ))
     })?;
 
-    // 9. the mission figures
-    let metrics = metrics_plan(ssd, &fmus, &index, scenario, &periods, tick_ns)?;
-
-    let components = ssd
-        .components
-        .iter()
-        .zip(fmus)
-        .zip(params)
-        .zip(&steps)
-        .map(|(((c, fmu), parameters), &step_s)| {
-            let declared = fmu.log_categories();
-            let debug_categories = scenario.debug_log.iter().filter(|d| declared.contains(d)).cloned().collect();
-            ComponentPlan { name: c.name.clone(), fmu, step_s, parameters, debug_categories }
-        })
-        .collect();
-    let mut scenario = scenario.clone();
-    scenario.start_time_s = Some(start_s);
-    scenario.stop_time_s = Some(stop_s);
-    if let Some(s) = opts.seed {
-        scenario.seed = Some(s);
-    }
-    Ok(SystemPlan {
-        name: ssd.name.clone(),
-        ssd_label,
-        components,
-        schedule: Schedule { tick_ns, start_s, stop_tick, periods, order, links },
-        record,
-        record_every_ticks,
-        metrics,
-        scenario,
-        unconnected_inputs,
-        connection_count: ssd.connections.len(),
-    })
+    Ok((record, record_every_ticks))
 }
 
 fn names(ssd: &ssp::Ssd) -> String {
@@ -670,90 +690,6 @@ pub fn vec3_names(base: &str) -> Vec<String> {
 
 pub fn mat3_names(base: &str) -> Vec<String> {
     (1..=3).flat_map(|i| (1..=3).map(move |j| format!("{base}[{i},{j}]"))).collect()
-}
-
-fn metrics_plan(
-    ssd: &ssp::Ssd,
-    fmus: &[Arc<Fmu>],
-    index: &HashMap<&str, usize>,
-    scenario: &Scenario,
-    periods: &[u64],
-    tick_ns: u64,
-) -> Result<Result<MetricsPlan, String>, ConfigError> {
-    let m = &scenario.metrics;
-    if !m.enabled {
-        return Ok(Err("switched off in the scenario ([metrics] enabled = false)".into()));
-    }
-    let (Some(&truth), Some(&gnc)) = (index.get(m.truth.as_str()), index.get(m.gnc.as_str())) else {
-        return Ok(Err(format!(
-            "the system has no component `{}` (truth) and `{}` (GNC) named in [metrics]; components: {}",
-            m.truth,
-            m.gnc,
-            names(ssd)
-        )));
-    };
-    let need = |k: usize, names: Vec<String>, ty: ScalarType| -> Result<Vec<u32>, String> {
-        names
-            .iter()
-            .map(|n| match fmus[k].variable(n) {
-                Some(v) if v.ty == ty => Ok(v.vr),
-                Some(v) => Err(format!("`{}.{n}` is {} where the figures need {ty}", ssd.components[k].name, v.ty)),
-                None => Err(format!("component `{}` has no variable `{n}`", ssd.components[k].name)),
-            })
-            .collect()
-    };
-    let mut truth_names = mat3_names("A_BN");
-    truth_names.extend(vec3_names("omega_BN_B"));
-    truth_names.push("h_rw".into());
-    truth_names.extend(vec3_names("m_applied"));
-    truth_names.push("rw_torque_applied".into());
-    let mut gnc_names = mat3_names("A_BN_est");
-    gnc_names.extend(vec3_names("omega_BN_B_est"));
-    let r = (|| {
-        let truth_reals = need(truth, truth_names, ScalarType::Real)?;
-        let gnc_reals = need(gnc, gnc_names, ScalarType::Real)?;
-        let gnc_mode = need(gnc, vec!["mode".into()], ScalarType::Integer)?[0];
-        Ok::<_, String>((truth_reals, gnc_reals, gnc_mode))
-    })();
-    let (truth_reals, gnc_reals, gnc_mode) = match r {
-        Ok(x) => x,
-        Err(m) => return Ok(Err(m)),
-    };
-    let common = lcm(periods[truth], periods[gnc]);
-    let every_ticks = match m.sample_interval_s {
-        None => common,
-        Some(s) => {
-            let k = whole_multiple(s * 1e9, tick_ns).ok_or_else(|| {
-                ConfigError(format!("[metrics] sample_interval_s = {s} s is not a whole number of ticks"))
-            })?;
-            if k % common != 0 {
-                return Err(ConfigError(format!(
-                    "[metrics] sample_interval_s = {s} s is not a multiple of {} s, where `{}` and `{}` are both at a communication point",
-                    common as f64 * tick_ns as f64 / 1e9,
-                    m.truth,
-                    m.gnc
-                )));
-            }
-            k
-        }
-    };
-    let opt = |k: usize, n: &str| fmus[k].variable(n).filter(|v| v.ty == ScalarType::Real).map(|v| v.vr);
-    let gnc_target = mat3_names("A_BN_target").iter().map(|n| opt(gnc, n)).collect::<Option<Vec<u32>>>();
-    Ok(Ok(MetricsPlan {
-        truth,
-        gnc,
-        truth_reals,
-        gnc_reals,
-        gnc_mode,
-        every_ticks,
-        truth_orbit_a: opt(truth, "orbit_a"),
-        truth_mtq_max: opt(truth, "mtq_max"),
-        truth_rw_h_max: opt(truth, "rw_h_max"),
-        truth_rw_inertia: opt(truth, "rw_inertia"),
-        truth_rw_speed_max: opt(truth, "rw_speed_max"),
-        gnc_target,
-        gnc_handover_rate: opt(gnc, "handover_rate"),
-    }))
 }
 
 #[cfg(test)]
@@ -776,8 +712,20 @@ mod tests {
 
     #[test]
     fn fmu_dir_takes_the_file_name() {
-        let p = fmu_path(&Origin::Embedded, "../../target/fmu/adcs_plant.fmu", Some(Path::new("/opt/fmus"))).unwrap();
-        assert_eq!(p, PathBuf::from("/opt/fmus/adcs_plant.fmu"));
+        let embedded = Origin::Embedded(ssp::Embedded {
+            label: "x".into(),
+            treated_as: Err("nowhere".into()),
+            missing_fmu_hint: String::new(),
+        });
+        let p = fmu_path(&embedded, "../../target/fmu/unit.fmu", Some(Path::new("/opt/fmus"))).unwrap();
+        assert_eq!(p, PathBuf::from("/opt/fmus/unit.fmu"));
+        assert_eq!(fmu_path(&embedded, "unit.fmu", None).unwrap_err(), "nowhere");
+        let embedded = Origin::Embedded(ssp::Embedded {
+            label: "x".into(),
+            treated_as: Ok(PathBuf::from("/r/systems/s.ssd")),
+            missing_fmu_hint: String::new(),
+        });
+        assert_eq!(fmu_path(&embedded, "../fmu/u.fmu", None).unwrap(), PathBuf::from("/r/fmu/u.fmu"));
         let p = fmu_path(&Origin::File(PathBuf::from("/a/b/sys.ssd")), "u/x%20y.fmu", None).unwrap();
         assert_eq!(p, PathBuf::from("/a/b/u/x y.fmu"));
     }
@@ -787,7 +735,7 @@ mod tests {
     fn a_plan_is_send_and_sync() {
         fn shared<T: Send + Sync>() {}
         shared::<SystemPlan>();
-        shared::<crate::run::RunReport>();
+        shared::<crate::run::RunRecord>();
     }
 
     #[test]
