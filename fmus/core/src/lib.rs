@@ -14,5 +14,7 @@ pub mod attitude;
 pub mod constants;
 pub mod field;
 pub mod quaternion;
+pub mod stats;
 
 pub use nalgebra::{Matrix3, Vector3};
+pub use stats::{percentile, percentile_sorted};
