@@ -14,9 +14,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod bdot;
+mod command;
 pub mod linear;
 pub mod mekf;
 pub mod modes;
+mod momentum;
 pub mod params;
 pub mod pointing;
 pub mod qmethod;
@@ -31,8 +33,8 @@ use adcs_core::quaternion::Quat;
 use bdot::DerivativeFilter;
 use mekf::{DynamicsInput, Mekf};
 use modes::{ModeInputs, ModeManager, ModeThresholds};
+use momentum::{Estimate, MomentumManager};
 use nalgebra::{Matrix3, Vector3};
-use pointing::ActuatorLimits;
 use serde::{Deserialize, Serialize};
 
 /// A magnetometer sample older than this is not used for commands [s].
@@ -151,30 +153,13 @@ pub struct Gnc {
     mag_t_last_s: f64,
     mag_ok: bool,
     qm_disagree_count: u32,
-    /// POINTING is dumping the momentum before the slew (`pointing_unload_h`), since this time.
-    dump_active: bool,
-    dump_start_s: f64,
-    /// POINTING is slewing (`slew_angle`): the allocation uses `alloc_slew_weight`.
-    slewing: bool,
-    /// The wheel assist's budget (`wheel_assist_budget`), once the rate estimate has converged.
-    assist_budget_nms: Option<f64>,
-    /// Start of the present DETUMBLE (0, or the fallback from POINTING) [s].
-    detumble_start_s: f64,
-    /// The growth of the wheel assist's budget with the detumbling's duration has been reported.
-    late_assist_reported: bool,
-    /// The momentum the wheel keeps along ẑ_T in POINTING, decided at the handover.
-    kept_nms: Option<f64>,
+    /// The dump, the slew, the wheel assist's budgets and what the wheel keeps.
+    momentum: MomentumManager,
     outputs: GncOutputs,
     events: Vec<String>,
     /// Input problems since the last `take_warnings` (each logged once per occurrence).
     warning_events: Vec<String>,
     warnings: Warnings,
-}
-
-/// clamp((x − x₀)/(x₁ − x₀), 0, 1): the share of a budget ramp (`detumble_assist_h`,
-/// `detumble_assist_t`) reached at x.
-fn ramp_fraction(x: f64, [x0, x1]: [f64; 2]) -> f64 {
-    ((x - x0) / (x1 - x0)).clamp(0.0, 1.0)
 }
 
 fn finite3(v: &Vector3<f64>) -> bool {
@@ -233,13 +218,7 @@ impl Gnc {
             mag_t_last_s: f64::NEG_INFINITY,
             mag_ok: false,
             qm_disagree_count: 0,
-            dump_active: false,
-            dump_start_s: 0.0,
-            slewing: false,
-            assist_budget_nms: None,
-            detumble_start_s: 0.0,
-            late_assist_reported: false,
-            kept_nms: None,
+            momentum: MomentumManager::default(),
             outputs,
             events: Vec::new(),
             warning_events: Vec::new(),
@@ -266,7 +245,7 @@ impl Gnc {
     /// counted from here; the onboard field model turns the Earth by ω_E·t, t since epoch.
     pub fn initialize(&mut self, t_start_s: f64, meas: &Measurements) -> &GncOutputs {
         self.t_s = t_start_s;
-        self.detumble_start_s = t_start_s;
+        self.momentum.detumble_start_s = t_start_s;
         let mut m = *meas;
         m.mag_new = true;
         m.st_new = true;
@@ -337,8 +316,23 @@ impl Gnc {
         }
     }
 
+    /// Takes the measurements at time t (h after the previous ones), runs the mode logic and
+    /// computes the command for the next interval.
     fn process(&mut self, t: f64, h: f64, meas: &Measurements) {
-        // wheel tachometer and position
+        self.take_wheel_and_position(t, meas);
+        if meas.st_new {
+            self.process_stars(t, meas);
+        }
+        if meas.mag_new {
+            self.process_mag(t, meas);
+        }
+        self.update_mode(t, h);
+        self.command(t);
+        self.fill_outputs();
+    }
+
+    /// The wheel tachometer (the last finite value is kept) and the known position.
+    fn take_wheel_and_position(&mut self, t: f64, meas: &Measurements) {
         let h_ok = meas.h_rw_nms.is_finite();
         if h_ok {
             self.h_rw_nms = meas.h_rw_nms;
@@ -364,15 +358,11 @@ impl Gnc {
                 )
             },
         );
+    }
 
-        if meas.st_new {
-            self.process_stars(t, meas);
-        }
-        if meas.mag_new {
-            self.process_mag(t, meas);
-        }
-
-        // mode logic
+    /// The mode logic at time t, and what a switch and the time in POINTING mean for the
+    /// momentum management (the dump decided at the handover, its end).
+    fn update_mode(&mut self, t: f64, h: f64) {
         let th = ModeThresholds {
             handover_rate_rad_s: self.params.handover_rate_rad_s,
             handover_dwell_s: self.params.handover_dwell_s,
@@ -386,63 +376,15 @@ impl Gnc {
             att_3sigma_rad: self.mekf.att_3sigma_rad(),
             rate_3sigma_rad_s: self.mekf.rate_3sigma_rad_s(),
         };
-        if let Some(reason) = self.modes.update(t, h, &mi, &th) {
+        let switched = self.modes.update(t, h, &mi, &th);
+        let e = Estimate::new(&self.params, &self.mekf, self.h_rw_nms);
+        if let Some(reason) = switched {
             self.events.push(reason);
-            self.dump_active = false;
-            self.kept_nms = None;
-            if self.modes.mode == Mode::Detumble {
-                self.detumble_start_s = t;
-                self.late_assist_reported = false;
-            }
-            if self.modes.mode == Mode::Pointing {
-                // what the wheel keeps is decided now, once (a wheel momentum that followed ΔH
-                // would justify whatever the allocation piled into it)
-                self.kept_nms = Some(self.momentum_to_keep());
-                // the wheel's momentum beyond what it may keep at the target decides
-                let (dump_b, kept_z) = self.momentum_to_dump();
-                let dh_w = self.wheel_excess_nms(kept_z).abs();
-                if dh_w > self.params.pointing_unload_h_nms
-                    && self.params.pointing_unload_h_nms < self.params.rw_h_max_nms
-                {
-                    self.dump_active = true;
-                    self.dump_start_s = t;
-                    self.events.push(format!(
-                        "t = {t:.3} s: POINTING: wheel momentum to dump |h_rw - unload_h_target - kept| = {dh_w:.3} N m s > pointing_unload_h \
-                         {:.3} N m s (h_rw = {:.3} N m s, kept along the target's Z {:.3} N m s): dumping the momentum of body + wheel \
-                         ({:.3} N m s) before the slew",
-                        self.params.pointing_unload_h_nms,
-                        self.h_rw_nms,
-                        kept_z,
-                        dump_b.norm()
-                    ));
-                }
-            }
+            self.momentum.mode_switched(t, self.modes.mode, &e, &mut self.events);
         }
-        if self.dump_active && self.modes.mode == Mode::Pointing {
-            let dh = self.momentum_to_dump().0.norm();
-            let done = self.dump_threshold_nms();
-            let limit_s = DUMP_MAX_ORBITS * bdot::orbit_period_s(self.params.orbit_a_m);
-            if dh <= done {
-                self.dump_active = false;
-                self.events.push(format!(
-                    "t = {t:.3} s: POINTING: momentum of body + wheel {dh:.3} N m s (h_rw = {:.3} N m s) <= pointing_unload_h \
-                     / (1 + |kept| / 0.5 N m s) = {:.3} N m s after {:.1} s of dumping: slew starts",
-                    self.h_rw_nms,
-                    done,
-                    t - self.dump_start_s
-                ));
-            } else if t - self.dump_start_s >= limit_s {
-                self.dump_active = false;
-                self.warning_events.push(format!(
-                    "t = {t:.3} s: POINTING: momentum dump stopped after {:.1} s ({DUMP_MAX_ORBITS} orbits) with {dh:.3} N m s \
-                     left (> pointing_unload_h {:.3} N m s; the field geometry does not allow more): slew starts anyway",
-                    t - self.dump_start_s,
-                    self.params.pointing_unload_h_nms
-                ));
-            }
+        if self.modes.mode == Mode::Pointing {
+            self.momentum.update_dump(t, &e, &mut self.events, &mut self.warning_events);
         }
-        self.command(t);
-        self.fill_outputs();
     }
 
     fn process_stars(&mut self, t: f64, meas: &Measurements) {
@@ -553,233 +495,6 @@ impl Gnc {
         }
     }
 
-    fn command(&mut self, t: f64) {
-        let field = if self.mag_ok && t - self.mag_t_last_s <= MAG_MAX_AGE_S { Some(self.mag_b_last_t) } else { None };
-        let lim = ActuatorLimits {
-            mtq_max_am2: self.params.mtq_max_am2,
-            rw_torque_max_nm: self.params.rw_torque_max_nm,
-            rw_h_max_nms: self.params.rw_h_max_nms,
-        };
-        let mut tau_demand = Vector3::zeros();
-        let (m, rw) = match self.modes.mode {
-            Mode::Detumble => {
-                // wheel assist and the rate form of the B-dot: only on a converged rate
-                // estimate (measurements only)
-                let converged =
-                    self.mekf.initialised && self.mekf.rate_3sigma_rad_s() < self.params.mekf_converged_rate_rad_s;
-                let m = match field {
-                    Some(b) => {
-                        let bhat_dot = if converged && self.params.bdot_rate_estimate {
-                            // the rate weighted by the inertia, Jω/J_min: the torque then opposes
-                            // the body's momentum ⟂ b (cross-product law), with the same gain
-                            let w_h = self.params.inertia_b_kg_m2 * self.mekf.omega_bn_b / self.j_min_kg_m2;
-                            bdot::bhat_rate_from_omega(&b, &w_h)
-                        } else {
-                            self.deriv.y
-                        };
-                        bdot::bdot_dipole(self.bdot_gain_nms, &b, &bhat_dot, lim.mtq_max_am2)
-                    }
-                    None => Vector3::zeros(),
-                };
-                if converged && self.assist_budget_nms.is_none() {
-                    self.assist_budget_nms = Some(self.wheel_assist_budget());
-                }
-                let p = &self.params;
-                // the budget fixed at convergence, or the one a long detumbling has grown to
-                let late = self.late_assist_budget(t);
-                if late > 0.0 && !self.late_assist_reported {
-                    self.late_assist_reported = true;
-                    let [t0, t1] = p.detumble_assist_t_s;
-                    self.events.push(format!(
-                        "t = {t:.3} s: DETUMBLE for {:.1} s > detumble_assist_t[1] = {t0:.1} s: the wheel assist's budget grows \
-                         to detumble_wheel_h_max = {:.3} N m s at {t1:.1} s of detumbling (the system momentum gave {:.3} N m s)",
-                        t - self.detumble_start_s,
-                        p.detumble_wheel_h_max_nms,
-                        self.assist_budget_nms.unwrap_or(0.0)
-                    ));
-                }
-                let budget = self.assist_budget_nms.unwrap_or(0.0).max(late);
-                let rw = if p.detumble_wheel_gain_nms > 0.0 && converged && budget > 0.0 {
-                    bdot::wheel_assist_torque(
-                        p.detumble_wheel_gain_nms,
-                        self.mekf.omega_bn_b.z,
-                        self.h_rw_nms,
-                        lim.rw_torque_max_nm,
-                        budget.min(lim.rw_h_max_nms),
-                    )
-                } else {
-                    0.0
-                };
-                (m, rw)
-            }
-            Mode::Pointing if self.dump_active && self.mekf.initialised => {
-                let p = &self.params;
-                let a = pointing::dump_momentum_vector(
-                    &self.momentum_to_dump().0,
-                    self.mekf.omega_bn_b.z,
-                    self.h_rw_nms,
-                    p.unload_gain_1_s,
-                    p.kd.z,
-                    field.as_ref(),
-                    &lim,
-                );
-                // the demand the actuators meet: the magnetic torque, and −k_z ω_z about Z
-                tau_demand = Vector3::new(a.tau_mtq_b_nm.x, a.tau_mtq_b_nm.y, -p.kd.z * self.mekf.omega_bn_b.z);
-                (a.m_cmd_b_am2, a.rw_torque_cmd_nm)
-            }
-            Mode::Pointing => {
-                if self.mekf.initialised {
-                    let p = &self.params;
-                    let a_est = self.mekf.a_bn();
-                    let theta = pointing::attitude_error(&a_est, &p.a_target_bn);
-                    // slew with hysteresis: from above slew_angle until below SLEW_EXIT_FRACTION of it
-                    let err = theta.norm();
-                    let slewing =
-                        if self.slewing { err > SLEW_EXIT_FRACTION * p.slew_angle_rad } else { err > p.slew_angle_rad };
-                    if slewing != self.slewing {
-                        self.events.push(if slewing {
-                            format!("t = {t:.3} s: POINTING: slew starts, attitude error {:.3} deg > slew_angle {:.3} deg", err.to_degrees(), p.slew_angle_rad.to_degrees())
-                        } else {
-                            format!("t = {t:.3} s: POINTING: slew ends, attitude error {:.3} deg < slew_angle · {SLEW_EXIT_FRACTION} = {:.3} deg", err.to_degrees(), SLEW_EXIT_FRACTION * p.slew_angle_rad.to_degrees())
-                        });
-                        self.slewing = slewing;
-                        if !slewing {
-                            // near the target the wheel's momentum lies along ẑ_T: keep what it
-                            // holds rather than unload it against the attitude (see `kept_nms`)
-                            self.kept_nms = Some(self.momentum_to_keep());
-                        }
-                    }
-                    // during the slew the weight of the unloading wish grows steeply with the
-                    // wheel's excess momentum (x = Δh / pointing_unload_h): 2× at x = 1, 17× at 2,
-                    // so that the along-b̂ torque the wheel makes cannot pile up momentum that
-                    // would stiffen the body against the slew
-                    let excess = self.wheel_excess_nms(self.momentum_to_dump().1);
-                    let mu = if slewing {
-                        let x = excess / p.pointing_unload_h_nms;
-                        p.alloc_slew_weight * (1.0 + x.powi(4))
-                    } else {
-                        p.alloc_wheel_weight
-                    };
-                    let rate_limit = pointing::gyroscopic_rate_limit(
-                        &p.pointing_rate_limit_rad_s,
-                        self.h_rw_nms,
-                        p.slew_gyro_torque_nm,
-                    );
-                    let mut tau = pointing::pd_torque_braking(
-                        &theta,
-                        &self.mekf.omega_bn_b,
-                        &p.kp,
-                        &p.kd,
-                        &rate_limit,
-                        &p.slew_accel_rad_s2,
-                    );
-                    if p.ff_gravity_gradient && self.r_n_valid {
-                        tau -= pointing::gravity_gradient_torque(&a_est, &self.r_n_m, &p.inertia_b_kg_m2);
-                    }
-                    if p.ff_gyroscopic {
-                        let w = &self.mekf.omega_bn_b;
-                        tau += w.cross(&(p.inertia_b_kg_m2 * w + self.h_rw_nms * Vector3::z()));
-                    }
-                    tau_demand = tau;
-                    // unloading of what the wheel need not keep (see `momentum_to_dump`)
-                    let tau_u = p.unload_gain_1_s * excess;
-                    let a = pointing::allocate(&tau, tau_u, mu, field.as_ref(), self.h_rw_nms, &lim);
-                    (a.m_cmd_b_am2, a.rw_torque_cmd_nm)
-                } else {
-                    (Vector3::zeros(), 0.0)
-                }
-            }
-        };
-        self.m_cmd_b_am2 = m;
-        self.rw_torque_cmd_nm = rw;
-        self.outputs.tau_demand_b_nm = tau_demand;
-        self.b_n_hold_t = match (field, self.mekf.initialised) {
-            (Some(b), true) => self.mekf.a_bn().transpose() * b,
-            _ => Vector3::zeros(),
-        };
-    }
-
-    /// The wheel assist's momentum budget for this detumbling [N m s], fixed at the first
-    /// converged rate estimate from the system momentum then, H = ‖Jω_est + h_rw ẑ‖:
-    /// `detumble_wheel_h_max` · clamp((H − H₀)/(H₁ − H₀), 0, 1) with (H₀, H₁) =
-    /// `detumble_assist_h`, i.e. nothing below H₀, the full budget from H₁. A small tip-off is detumbled by
-    /// the B-dot alone soon enough, and whatever the wheel takes must be dumped again in
-    /// POINTING, less efficiently than the B-dot removes it.
-    fn wheel_assist_budget(&self) -> f64 {
-        let p = &self.params;
-        let h = (p.inertia_b_kg_m2 * self.mekf.omega_bn_b + self.h_rw_nms * Vector3::z()).norm();
-        let b = p.detumble_wheel_h_max_nms;
-        if !(b > 0.0 && h.is_finite()) {
-            return 0.0;
-        }
-        b * ramp_fraction(h, p.detumble_assist_h_nms)
-    }
-
-    /// The wheel assist's budget from the duration τ of this detumbling [N m s]:
-    /// `detumble_wheel_h_max` · clamp((τ − t₀)/(t₁ − t₀), 0, 1) with (t₀, t₁) = `detumble_assist_t`.
-    /// A detumbling that lasts is slow because the field lies along the momentum left (the B-dot
-    /// then removes it at a fraction of its authority, for thousands of seconds): the wheel takes
-    /// that momentum, the body slows, POINTING starts (star tracker, slew) and its dump removes the
-    /// momentum later, with the same magnetic authority, once the field has turned.
-    fn late_assist_budget(&self, t: f64) -> f64 {
-        let p = &self.params;
-        p.detumble_wheel_h_max_nms * ramp_fraction(t - self.detumble_start_s, p.detumble_assist_t_s)
-    }
-
-    /// The momentum of body + wheel that POINTING has to dump (body axes) [N m s], and the
-    /// wheel momentum it keeps [N m s]. ΔH = Jω_est + (h_rw − unload_h_target)ẑ; at the target,
-    /// at rest, the wheel holds the component of ΔH along the target's Z axis ẑ_T, so only the
-    /// rest must leave through the magnetorquers. The wheel keeps k = f·clamp(ΔH·ẑ_T,
-    /// ±detumble_wheel_h_max) with f = clamp(5 ẑ_B·ẑ_T, 0, 1): only when the body's Z axis is in
-    /// the target's hemisphere (a body at rest holds ΔH along its own Z, so the dump then turns
-    /// it towards +ẑ_T, not −ẑ_T). Returns (ΔH − k ẑ_T, k (ẑ_T)_z).
-    fn momentum_to_dump(&self) -> (Vector3<f64>, f64) {
-        let dh = self.momentum_error_b();
-        if !self.mekf.initialised {
-            return (dh, 0.0);
-        }
-        let z_t = self.target_z_b();
-        let keep = self.kept_nms.unwrap_or_else(|| self.momentum_to_keep());
-        (dh - keep * z_t, keep * z_t.z)
-    }
-
-    /// The wheel's momentum beyond its target and what it keeps, h_rw − unload_h_target − kept_z,
-    /// with `kept_z` the second value of `momentum_to_dump` [N m s].
-    fn wheel_excess_nms(&self, kept_z: f64) -> f64 {
-        self.h_rw_nms - self.params.unload_h_target_nms - kept_z
-    }
-
-    /// ΔH = Jω_est + (h_rw − unload_h_target)ẑ, body axes [N m s].
-    fn momentum_error_b(&self) -> Vector3<f64> {
-        let p = &self.params;
-        let w = if self.mekf.initialised { self.mekf.omega_bn_b } else { Vector3::zeros() };
-        p.inertia_b_kg_m2 * w + (self.h_rw_nms - p.unload_h_target_nms) * Vector3::z()
-    }
-
-    /// ẑ_T, the target's Z axis in body axes: A_BN A_TNᵀ e₃.
-    fn target_z_b(&self) -> Vector3<f64> {
-        self.mekf.a_bn() * self.params.a_target_bn.transpose().column(2)
-    }
-
-    /// k of `momentum_to_dump` from the present state (frozen at the handover in `kept_nms`).
-    fn momentum_to_keep(&self) -> f64 {
-        if !self.mekf.initialised {
-            return 0.0;
-        }
-        let p = &self.params;
-        let z_t = self.target_z_b();
-        let f = (5.0 * z_t.z).clamp(0.0, 1.0);
-        f * self.momentum_error_b().dot(&z_t).clamp(-p.detumble_wheel_h_max_nms, p.detumble_wheel_h_max_nms)
-    }
-
-    /// The dump ends below pointing_unload_h / (1 + |k|/0.5 N m s): the residual ⟂ ẑ_T tilts the
-    /// wheel axis, held by k, by atan(residual/|k|), which the slew could only remove as slowly as
-    /// the dump itself (0.3 N m s against k = 2 N m s: 8.5°; 0.06 N m s: 1.7°).
-    fn dump_threshold_nms(&self) -> f64 {
-        let k = self.kept_nms.unwrap_or(0.0);
-        self.params.pointing_unload_h_nms / (1.0 + k.abs() / 0.5)
-    }
-
     fn fill_outputs(&mut self) {
         let o = &mut self.outputs;
         o.m_cmd_b_am2 = self.m_cmd_b_am2;
@@ -798,128 +513,6 @@ impl Gnc {
             o.p_diag = [0.0; 6];
         }
         o.bdot_gain_nms = self.bdot_gain_nms;
-        o.momentum_dump = self.dump_active && self.modes.mode == Mode::Pointing;
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn gnc_at(q: Quat, h_rw: f64) -> Gnc {
-        let mut g = Gnc::new(GncParams::default()).unwrap();
-        g.mekf.initialised = true;
-        g.mekf.q_bn = q;
-        g.mekf.omega_bn_b = Vector3::zeros();
-        g.h_rw_nms = h_rw;
-        g
-    }
-
-    /// Truth: what the wheel keeps is the value frozen at the handover, not the present ΔH·ẑ_T
-    /// (frozen 0 → the whole ΔH is to dump even at the target); the dump ends below
-    /// 0.3/(1 + |k|/0.5): 0.06 N m s for k = 2, 0.3 for k = 0. Exact.
-    #[test]
-    fn kept_momentum_is_frozen_and_sets_the_dump_threshold() {
-        let mut g = gnc_at(Quat::identity(), 2.0);
-        g.kept_nms = Some(0.0);
-        let (dump, keep) = g.momentum_to_dump();
-        assert_eq!((dump, keep), (Vector3::new(0.0, 0.0, 2.0), 0.0));
-        assert_eq!(g.dump_threshold_nms(), 0.3);
-        g.kept_nms = Some(2.0);
-        assert!((g.dump_threshold_nms() - 0.06).abs() < 1e-15);
-        assert!(g.momentum_to_dump().0.norm() < 1e-12);
-    }
-
-    /// Truth: the rate form of the B-dot by hand — with a converged MEKF (P = 0 here) the dipole
-    /// is `bdot_dipole(k, b, b̂ × Jω/J_min)` exactly, its torque opposes the body's momentum
-    /// ((m × b)·Jω < 0), and with `bdot_rate_estimate` = false it is the filtered derivative's
-    /// (zero after a reset on a still field).
-    #[test]
-    fn rate_form_bdot_opposes_the_body_momentum() {
-        let b = Vector3::new(2e-5, -1.5e-5, 3e-5);
-        for rate_form in [true, false] {
-            let mut g = gnc_at(Quat::identity(), 0.0);
-            g.params.bdot_rate_estimate = rate_form;
-            g.params.detumble_wheel_gain_nms = 0.0;
-            g.mekf.omega_bn_b = Vector3::new(0.004, -0.003, 0.002);
-            g.mekf.p = nalgebra::Matrix6::zeros(); // converged
-            (g.mag_ok, g.mag_b_last_t, g.mag_t_last_s) = (true, b, 100.0);
-            g.deriv.reset(&b.normalize());
-            g.command(100.0);
-            let jw = g.params.inertia_b_kg_m2 * g.mekf.omega_bn_b;
-            if rate_form {
-                let want = bdot::bdot_dipole(g.bdot_gain_nms, &b, &b.normalize().cross(&(jw / 62.45)), 30.0);
-                assert_eq!(g.m_cmd_b_am2, want);
-                assert!(g.m_cmd_b_am2.cross(&b).dot(&jw) < 0.0);
-            } else {
-                assert_eq!(g.m_cmd_b_am2, Vector3::zeros());
-            }
-        }
-    }
-
-    /// Truth: the slew's hysteresis [slew_angle/2, slew_angle] = [5°, 10°] by hand, and what the
-    /// wheel keeps re-decided when the slew ends: 6° about X (above 5°) stays in the slew with
-    /// the handover's k = 0; 4° leaves it and keeps the wheel's 1 N m s, which lies along ẑ_T
-    /// within cos 4°: k = ΔH·ẑ_T = 1·cos 4° (f = 1), exact to 1e-12.
-    #[test]
-    fn slew_ends_below_half_the_slew_angle_and_keeps_the_wheel_momentum() {
-        let rot_x = |deg: f64| {
-            let half = (deg.to_radians()) / 2.0;
-            Quat(nalgebra::Vector4::new(half.sin(), 0.0, 0.0, half.cos()))
-        };
-        for (deg, still_slewing) in [(6.0, true), (4.0, false)] {
-            let mut g = gnc_at(rot_x(deg), 1.0);
-            g.modes.mode = Mode::Pointing;
-            g.slewing = true;
-            g.kept_nms = Some(0.0);
-            g.command(100.0);
-            assert_eq!(g.slewing, still_slewing, "{deg} deg");
-            let want = if still_slewing { 0.0 } else { deg.to_radians().cos() };
-            assert!((g.kept_nms.unwrap() - want).abs() < 1e-12, "{deg} deg: {:?}", g.kept_nms);
-        }
-    }
-
-    /// Truth: the budget rule b·clamp((H − H₀)/(H₁ − H₀), 0, 1) with b = 2.5, (H₀, H₁) = (5, 7.5)
-    /// N m s, by hand: H = 4 N m s (below H₀) → 0; H = 6.25 → 1.25 (half); H = 9.6 (the nominal
-    /// tip-off) → 2.5. Exact.
-    #[test]
-    fn wheel_assist_budget_grows_with_the_momentum() {
-        let mut g = gnc_at(Quat::identity(), 0.0);
-        g.params.detumble_wheel_h_max_nms = 2.5; // the rule, whatever the defaults
-        g.params.detumble_assist_h_nms = [5.0, 7.5];
-        let jz = g.params.inertia_b_kg_m2[(2, 2)];
-        for (h, want) in [(4.0, 0.0), (6.25, 1.25), (9.6, 2.5)] {
-            g.mekf.omega_bn_b = Vector3::new(0.0, 0.0, h / jz);
-            let got = g.wheel_assist_budget();
-            assert!((got - want).abs() < 1e-12, "H = {h}: {got}");
-        }
-    }
-
-    /// Truth: at rest at the target (A_BN = A_target = I) the wheel's momentum is along ẑ_T, so
-    /// it is kept (up to detumble_wheel_h_max = 2.5 N m s) and nothing is to dump; with the body
-    /// upside down (ẑ_B·ẑ_T = −1) nothing is kept. Always dump + keep·ẑ_T = ΔH (1e-12).
-    #[test]
-    fn momentum_to_dump_keeps_what_the_wheel_holds_at_the_target() {
-        let g = gnc_at(Quat::identity(), 2.0);
-        let (dump, keep) = g.momentum_to_dump();
-        assert!(dump.norm() < 1e-12 && (keep - 2.0).abs() < 1e-12, "{dump:?} {keep}");
-        let mut g = gnc_at(Quat::identity(), -3.0);
-        g.params.detumble_wheel_h_max_nms = 2.5; // the clamp, whatever the default
-        let (dump, keep) = g.momentum_to_dump();
-        assert!((dump - Vector3::new(0.0, 0.0, -0.5)).norm() < 1e-12 && (keep + 2.5).abs() < 1e-12);
-        // 180° about X: ẑ_B = −ẑ_T
-        let g = gnc_at(Quat(nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0)), 2.0);
-        let (dump, keep) = g.momentum_to_dump();
-        assert!((dump - Vector3::new(0.0, 0.0, 2.0)).norm() < 1e-12 && keep == 0.0);
-        // 60° about X, body rate: part kept along ẑ_T, the sum is ΔH
-        let half = 30f64.to_radians();
-        let mut g = gnc_at(Quat(nalgebra::Vector4::new(half.sin(), 0.0, 0.0, half.cos())), 1.0);
-        g.mekf.omega_bn_b = Vector3::new(1e-3, -2e-3, 5e-4);
-        let (dump, keep) = g.momentum_to_dump();
-        let dh = g.params.inertia_b_kg_m2 * g.mekf.omega_bn_b + Vector3::new(0.0, 0.0, 1.0);
-        let z_t = g.mekf.a_bn() * Vector3::z();
-        assert!(keep.abs() > 0.1);
-        assert!((dump + keep / z_t.z * z_t - dh).norm() < 1e-12);
-        assert!(dump.dot(&z_t).abs() < 1e-12);
+        o.momentum_dump = self.momentum.dump_active && self.modes.mode == Mode::Pointing;
     }
 }
