@@ -717,11 +717,8 @@ mod tests {
                 rate_err.push((f.omega_bn_b - w_true).norm());
             }
         }
-        let p9973 = |v: &mut Vec<f64>| {
-            v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-            v[((v.len() as f64) * 0.9973) as usize]
-        };
-        let (ae, re) = (p9973(&mut att_err), p9973(&mut rate_err));
+        let p9973 = |v: &[f64]| adcs_core::stats::percentile(v, 0.9973).unwrap();
+        let (ae, re) = (p9973(&att_err), p9973(&rate_err));
         eprintln!("MEKF synthetic: attitude error p99.73 = {ae:.2e} deg, rate error p99.73 = {re:.2e} rad/s");
         assert!(ae < 0.01, "attitude error {ae} deg");
         assert!(re < 1e-5, "rate error {re} rad/s");

@@ -197,7 +197,7 @@ fn wheel_assist_in_detumble() {
         let p = GncParams {
             detumble_wheel_gain_nms: gain,
             // a budget granted whole: the momentum of the spin, 0.62 N m s, is above
-            // detumble_assist_h[2] (`Gnc::wheel_assist_budget`)
+            // detumble_assist_h[2] (`momentum::Estimate::wheel_assist_budget`)
             detumble_assist_h_nms: [0.4, 0.6],
             ..slow_spin_params()
         };

@@ -8,6 +8,7 @@
 use adcs_core::attitude::{dcm_from_rotation_vector, orthonormalise_step, orthonormality_error, principal_angle, skew};
 use adcs_core::constants::*;
 use adcs_core::field::{DipoleField, FieldModel};
+use adcs_core::stats::percentile;
 use adcs_gnc::{Gnc, GncParams, Measurements, Mode};
 use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
@@ -97,12 +98,10 @@ pub struct Metrics {
     pub events: Vec<String>,
 }
 
-pub fn p9973(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    v[(((v.len() - 1) as f64) * 0.9973).round() as usize]
+/// The 99.73th percentile (type 7, `adcs_core::stats::percentile`, as the master's metrics);
+/// NaN for no samples.
+pub fn p9973(v: &[f64]) -> f64 {
+    percentile(v, 0.9973).unwrap_or(f64::NAN)
 }
 
 fn kepler_position(a: f64, e: f64, i: f64, t: f64) -> Vector3<f64> {
@@ -325,11 +324,11 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
         }
     }
     met.pointing_samples = ape.len();
-    met.ape_p9973_deg = p9973(&mut ape);
-    met.rpe_p9973_deg_s = p9973(&mut rpe);
-    met.ad_error_p9973_deg = p9973(&mut ad);
-    met.rate_error_p9973_rad_s = p9973(&mut re);
-    met.ad_error_detumble_p9973_deg = p9973(&mut ad_det);
+    met.ape_p9973_deg = p9973(&ape);
+    met.rpe_p9973_deg_s = p9973(&rpe);
+    met.ad_error_p9973_deg = p9973(&ad);
+    met.rate_error_p9973_rad_s = p9973(&re);
+    met.ad_error_detumble_p9973_deg = p9973(&ad_det);
     met.mtq_saturated_fraction = sat_count as f64 / steps.max(1) as f64;
     met.rw_torque_saturated_fraction = rw_sat_count as f64 / steps.max(1) as f64;
     met
