@@ -190,8 +190,8 @@ mod tests {
         .unwrap();
         let e = s.parameter_entries().unwrap();
         assert_eq!(e.len(), 3);
-        assert_eq!(e[0], ("ctrl".into(), "k".into(), toml::Value::Array(vec![1.into(), 2.into(), 3.into()])));
-        assert_eq!(e[1].1, "mass");
+        assert_eq!(e[1], ("ctrl".into(), "k".into(), toml::Value::Array(vec![1.into(), 2.into(), 3.into()])));
+        assert_eq!(e[0].1, "mass");
         assert_eq!(e[2], ("sensor".into(), "bias[1]".into(), toml::Value::Float(1e-7)));
         assert!(Scenario::parse("[parameters]\nmass = 1.0", "t").unwrap().parameter_entries().is_err());
     }
