@@ -17,6 +17,7 @@
 pub mod campaign;
 pub mod cli;
 pub mod defaults;
+pub mod figures;
 pub mod metrics;
 pub mod mission;
 pub mod montecarlo;

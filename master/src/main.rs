@@ -237,97 +237,113 @@ fn describe(mission: &MissionPlan) -> String {
     o
 }
 
+/// The options of `adcs run`.
+struct RunArgs {
+    sys: SystemArgs,
+    out: PathBuf,
+    no_plots: bool,
+    quiet: bool,
+    strict: bool,
+    case: Option<u64>,
+    campaign: Option<PathBuf>,
+}
+
+/// The campaign and the inputs of the run `--case` replays.
+type CaseOf = Option<(adcs_master::montecarlo::Prepared, adcs_master::campaign::CaseInputs)>;
+
+/// The plan of `adcs run`: the system's, or the campaign's run `--case i` (with its inputs).
+fn run_plan(a: &RunArgs) -> Result<(MissionPlan, CaseOf), ExitCode> {
+    let planned = match a.case {
+        None => plan_of(&a.sys).map(|p| (p, None)),
+        Some(i) => {
+            let s = &a.sys;
+            if s.system.is_some() || s.scenario.is_some() || !s.set.is_empty() || s.stop.is_some() || s.seed.is_some() {
+                eprintln!("adcs: --case replays a campaign's run as the campaign defines it: give only --campaign (and --fmu-dir, --out)");
+                return Err(ExitCode::from(2));
+            }
+            adcs_master::campaign::Campaign::load(a.campaign.as_deref())
+                .and_then(|c| adcs_master::montecarlo::prepare(c, s.fmu_dir.clone(), i + 1))
+                .and_then(|p| {
+                    let (plan, inputs) = adcs_master::montecarlo::case_plan(&p, i).map_err(adcs_master::Error::Run)?;
+                    Ok((plan, Some((p, inputs))))
+                })
+        }
+    };
+    planned.map_err(|e| {
+        eprintln!("adcs: refused: {e}");
+        ExitCode::from(1)
+    })
+}
+
+/// `case.json` of a replayed campaign run, and its line on the terminal.
+fn write_case(out: &std::path::Path, case: CaseOf, r: &adcs_master::mission::RunReport) -> Result<(), ExitCode> {
+    let Some((p, inputs)) = case else { return Ok(()) };
+    let (rec, _) = adcs_master::montecarlo::record_of(inputs.index, Some(inputs), r);
+    let case = serde_json::json!({
+        "campaign": p.campaign.name,
+        "campaign_seed": p.campaign.seed,
+        "inputs_fnv1a64": p.identity.inputs_fnv1a64,
+        "record": rec,
+    });
+    let cj = out.join("case.json");
+    if let Err(e) = std::fs::write(&cj, serde_json::to_string_pretty(&case).expect("plain values") + "\n") {
+        eprintln!("adcs: cannot write {}: {e}", cj.display());
+        return Err(ExitCode::from(1));
+    }
+    println!(
+        "campaign `{}` run {}: {}{}",
+        p.campaign.name,
+        rec.index,
+        rec.status,
+        rec.reason.as_deref().and_then(|s| s.lines().next()).map_or(String::new(), |s| format!(" ({s})"))
+    );
+    Ok(())
+}
+
+/// `adcs run`: exit code 1 when refused or when a unit failed, 3 with --strict when a
+/// requirement failed.
+fn run_command(a: RunArgs) -> ExitCode {
+    let (plan, case) = match run_plan(&a) {
+        Ok(x) => x,
+        Err(code) => return code,
+    };
+    if !a.quiet {
+        eprint!("{}", describe(&plan));
+    }
+    let out = &a.out;
+    let opts = RunOptions { out_dir: Some(out.clone()), progress: !a.quiet, echo_log: !a.quiet, plots: !a.no_plots };
+    let r = match run(&plan, &opts) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("adcs: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    if let Err(code) = write_case(out, case, &r) {
+        return code;
+    }
+    print!("{}", report::summary_text(&r));
+    println!("report: {}", out.join("report.md").display());
+    println!("figures: {}   results: {}", out.join("metrics.json").display(), out.join("results.csv").display());
+    println!("simulated {} s in {:.3} s of wall time", r.sim_time_s, r.wall_time_s);
+    if let Some(f) = &r.failure {
+        eprintln!("adcs: {}", f.message);
+        eprintln!("adcs: the results up to t = {} s are kept in {}", f.time_s, out.display());
+        return ExitCode::from(1);
+    }
+    if a.strict && !r.requirements_pass() {
+        eprintln!("adcs: a requirement failed (--strict)");
+        return ExitCode::from(3);
+    }
+    ExitCode::SUCCESS
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Montecarlo(cmd) => montecarlo(cmd),
         Command::Run { sys, out, no_plots, quiet, strict, case, campaign } => {
-            let mut case_inputs = None;
-            let planned = match case {
-                None => plan_of(&sys),
-                Some(i) => {
-                    if sys.system.is_some()
-                        || sys.scenario.is_some()
-                        || !sys.set.is_empty()
-                        || sys.stop.is_some()
-                        || sys.seed.is_some()
-                    {
-                        eprintln!("adcs: --case replays a campaign's run as the campaign defines it: give only --campaign (and --fmu-dir, --out)");
-                        return ExitCode::from(2);
-                    }
-                    adcs_master::campaign::Campaign::load(campaign.as_deref())
-                        .and_then(|c| adcs_master::montecarlo::prepare(c, sys.fmu_dir.clone(), i + 1))
-                        .and_then(|p| {
-                            let (plan, inputs) =
-                                adcs_master::montecarlo::case_plan(&p, i).map_err(adcs_master::Error::Run)?;
-                            case_inputs = Some((p, inputs));
-                            Ok(plan)
-                        })
-                }
-            };
-            let plan = match planned {
-                Ok(p) => p,
-                Err(e) => {
-                    eprintln!("adcs: refused: {e}");
-                    return ExitCode::from(1);
-                }
-            };
-            if !quiet {
-                eprint!("{}", describe(&plan));
-            }
-            let opts = RunOptions { out_dir: Some(out.clone()), progress: !quiet, echo_log: !quiet, plots: !no_plots };
-            match run(&plan, &opts) {
-                Err(e) => {
-                    eprintln!("adcs: {e}");
-                    ExitCode::from(1)
-                }
-                Ok(r) => {
-                    if let Some((p, inputs)) = case_inputs {
-                        let (rec, _) = adcs_master::montecarlo::record_of(inputs.index, Some(inputs), &r);
-                        let case = serde_json::json!({
-                            "campaign": p.campaign.name,
-                            "campaign_seed": p.campaign.seed,
-                            "inputs_fnv1a64": p.identity.inputs_fnv1a64,
-                            "record": rec,
-                        });
-                        let cj = out.join("case.json");
-                        if let Err(e) =
-                            std::fs::write(&cj, serde_json::to_string_pretty(&case).expect("plain values") + "\n")
-                        {
-                            eprintln!("adcs: cannot write {}: {e}", cj.display());
-                            return ExitCode::from(1);
-                        }
-                        println!(
-                            "campaign `{}` run {}: {}{}",
-                            p.campaign.name,
-                            rec.index,
-                            rec.status,
-                            rec.reason
-                                .as_deref()
-                                .and_then(|s| s.lines().next())
-                                .map_or(String::new(), |s| format!(" ({s})"))
-                        );
-                    }
-                    print!("{}", report::summary_text(&r));
-                    println!("report: {}", out.join("report.md").display());
-                    println!(
-                        "figures: {}   results: {}",
-                        out.join("metrics.json").display(),
-                        out.join("results.csv").display()
-                    );
-                    println!("simulated {} s in {:.3} s of wall time", r.sim_time_s, r.wall_time_s);
-                    if let Some(f) = &r.failure {
-                        eprintln!("adcs: {}", f.message);
-                        eprintln!("adcs: the results up to t = {} s are kept in {}", f.time_s, out.display());
-                        return ExitCode::from(1);
-                    }
-                    if strict && !r.requirements_pass() {
-                        eprintln!("adcs: a requirement failed (--strict)");
-                        return ExitCode::from(3);
-                    }
-                    ExitCode::SUCCESS
-                }
-            }
+            run_command(RunArgs { sys, out, no_plots, quiet, strict, case, campaign })
         }
         Command::Check { sys } => match plan_of(&sys) {
             Ok(p) => {

@@ -23,6 +23,9 @@
 //! Principal angle: θ of R = A₁A₂ᵀ from atan2(‖vee(R − Rᵀ)‖/2, (tr R − 1)/2), which keeps full
 //! relative precision near 0 (where arccos of the trace loses half the digits) and near π.
 
+use crate::figures::{limits, Bound, Figure, Kind, Limit};
+use adcs_core::attitude::principal_angle;
+use nalgebra::Matrix3;
 use serde::Serialize;
 
 /// A 3×3 matrix, row-major: `m[3 * (row) + col]`.
@@ -37,38 +40,14 @@ pub const P_3SIGMA: f64 = 0.9973;
 /// A value within this fraction of its limit counts as at the limit (saturated).
 pub const SATURATION_REL_TOL: f64 = 1e-6;
 
-/// Principal rotation angle between two DCMs [rad], robust near 0 and π.
+/// Principal rotation angle between two DCMs [rad], robust near 0 and π: the units' own
+/// [`adcs_core::attitude::principal_angle`] of the row-major matrices.
 pub fn principal_angle_rad(a1: &Mat3, a2: &Mat3) -> f64 {
-    // R = A1 A2ᵀ
-    let r = |i: usize, j: usize| (0..3).map(|k| a1[3 * i + k] * a2[3 * j + k]).sum::<f64>();
-    let trace = r(0, 0) + r(1, 1) + r(2, 2);
-    let vx = r(2, 1) - r(1, 2);
-    let vy = r(0, 2) - r(2, 0);
-    let vz = r(1, 0) - r(0, 1);
-    let sin = 0.5 * (vx * vx + vy * vy + vz * vz).sqrt();
-    let cos = 0.5 * (trace - 1.0);
-    sin.atan2(cos)
+    principal_angle(&Matrix3::from_row_slice(a1), &Matrix3::from_row_slice(a2))
 }
 
-/// The `p`-quantile (0 ≤ p ≤ 1) of `samples` by linear interpolation between closest ranks
-/// (Hyndman & Fan type 7, numpy's default): with the sorted x₀ ≤ … ≤ x_{n−1} and
-/// h = (n − 1) p, the value x_⌊h⌋ + (h − ⌊h⌋)(x_⌊h⌋₊₁ − x_⌊h⌋). `None` for no samples; NaN if
-/// any sample is NaN (an error must not hide).
-pub fn percentile(samples: &[f64], p: f64) -> Option<f64> {
-    assert!((0.0..=1.0).contains(&p), "percentile: p = {p} outside [0, 1]");
-    if samples.is_empty() {
-        return None;
-    }
-    if samples.iter().any(|x| x.is_nan()) {
-        return Some(f64::NAN);
-    }
-    let mut x = samples.to_vec();
-    x.sort_by(f64::total_cmp);
-    let h = (x.len() - 1) as f64 * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(x.len() - 1);
-    Some(x[lo] + (h - lo as f64) * (x[hi] - x[lo]))
-}
+/// The type-7 percentile of the project ([`adcs_core::stats::percentile`]).
+pub use adcs_core::stats::percentile;
 
 /// One instant of the truth and the GNC's view, as the master samples it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -275,20 +254,10 @@ pub fn compute(tr: &Trajectory, s: &MetricSettings) -> Figures {
     }
 }
 
-/// How a value must compare with its limit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Bound {
-    #[serde(rename = "<")]
-    Below,
-    #[serde(rename = "<=")]
-    AtMost,
-}
-
 /// One requirement or goal checked against a figure.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Check {
-    /// The metrics.json key of the figure.
-    pub figure: &'static str,
+    pub figure: Figure,
     pub description: String,
     pub unit: &'static str,
     pub bound: Bound,
@@ -299,147 +268,36 @@ pub struct Check {
     pub note: Option<String>,
 }
 
-fn check(
-    figure: &'static str,
-    description: String,
-    unit: &'static str,
-    bound: Bound,
-    limit: f64,
-    value: Option<f64>,
-    missing: &str,
-) -> Check {
-    let pass = match value {
-        Some(v) if v.is_finite() => match bound {
-            Bound::Below => v < limit,
-            Bound::AtMost => v <= limit,
-        },
-        _ => false,
-    };
+/// A [`Limit`] of the figures' table checked against a run's figures.
+pub fn check(l: &Limit, f: &Figures, s: &MetricSettings) -> Check {
+    let value = l.figure.of(f);
+    let limit = l.limit(s);
+    let pass = value.is_some_and(|v| l.bound.met(v, limit));
     let note = match value {
-        None => Some(missing.to_string()),
+        None => Some(l.missing_note(f)),
         Some(v) if !v.is_finite() => Some(format!("value is {v}")),
         _ => None,
     };
-    Check { figure, description, unit, bound, limit, value, pass, note }
+    Check {
+        figure: l.figure,
+        description: l.description(s),
+        unit: l.figure.unit(),
+        bound: l.bound,
+        limit,
+        value,
+        pass,
+        note,
+    }
 }
 
 /// The seed requirements of MISSION.md, checked.
 pub fn requirements(f: &Figures, s: &MetricSettings) -> Vec<Check> {
-    let t = s.orbit_period_s;
-    let no_window = f.window_note.clone().unwrap_or_else(|| "no samples".into());
-    vec![
-        check(
-            "detumble_time_s",
-            "detumbling, true ‖ω‖ ≤ 0.05 rad/s, within 3 orbits".into(),
-            "s",
-            Bound::AtMost,
-            3.0 * t,
-            f.detumble_time_s,
-            "‖ω‖ never reached the threshold within the run",
-        ),
-        check(
-            "ape_p9973_deg",
-            "APE 3σ (true attitude vs target) after settling".into(),
-            "deg",
-            Bound::Below,
-            APE_REQUIREMENT_DEG,
-            f.ape_p9973_deg,
-            &no_window,
-        ),
-        check(
-            "rpe_p9973_deg_s",
-            "RPE 3σ (true ‖ω‖ while pointing) after settling".into(),
-            "deg/s",
-            Bound::Below,
-            0.05,
-            f.rpe_p9973_deg_s,
-            &no_window,
-        ),
-        check(
-            "ad_error_p9973_deg",
-            "attitude determination error 3σ (MEKF vs truth) after settling".into(),
-            "deg",
-            Bound::Below,
-            1.0,
-            f.ad_error_p9973_deg,
-            &no_window,
-        ),
-        check(
-            "rw_h_max_abs_nms",
-            format!(
-                "reaction wheel never saturated: max abs(h_rw) below its limit {} N m s",
-                crate::report::num(s.rw_h_limit_nms)
-            ),
-            "N m s",
-            Bound::Below,
-            s.rw_h_limit_nms * (1.0 - SATURATION_REL_TOL),
-            f.rw_h_max_abs_nms,
-            "no samples",
-        ),
-    ]
+    limits(Kind::Requirement).iter().map(|l| check(l, f, s)).collect()
 }
 
-/// Our goals on the default scenario (MISSION.md, last column).
+/// Our goals on the default scenario (MISSION.md, last column), checked.
 pub fn goals(f: &Figures, s: &MetricSettings) -> Vec<Check> {
-    let t = s.orbit_period_s;
-    let no_window = f.window_note.clone().unwrap_or_else(|| "no samples".into());
-    vec![
-        check(
-            "detumble_time_s",
-            "detumbling within 0.9 orbit".into(),
-            "s",
-            Bound::AtMost,
-            0.9 * t,
-            f.detumble_time_s,
-            "‖ω‖ never reached the threshold within the run",
-        ),
-        check(
-            "handover_time_s",
-            "handover (mode POINTING) within 1.75 orbits".into(),
-            "s",
-            Bound::AtMost,
-            1.75 * t,
-            f.handover_time_s,
-            "no handover within the run",
-        ),
-        check("ape_p9973_deg", "APE 3σ below 0.5°".into(), "deg", Bound::Below, 0.5, f.ape_p9973_deg, &no_window),
-        check(
-            "rpe_p9973_deg_s",
-            "RPE 3σ below 0.005 °/s".into(),
-            "deg/s",
-            Bound::Below,
-            0.005,
-            f.rpe_p9973_deg_s,
-            &no_window,
-        ),
-        check(
-            "ad_error_p9973_deg",
-            "attitude determination error 3σ below 0.01°".into(),
-            "deg",
-            Bound::Below,
-            0.01,
-            f.ad_error_p9973_deg,
-            &no_window,
-        ),
-        check(
-            "rate_error_p9973_rad_s",
-            "rate estimation error 3σ below 1e-5 rad/s (gyro-less)".into(),
-            "rad/s",
-            Bound::Below,
-            1e-5,
-            f.rate_error_p9973_rad_s,
-            &no_window,
-        ),
-        check(
-            "rw_h_max_abs_nms",
-            "wheel never saturated (momentum bounded by magnetic unloading)".into(),
-            "N m s",
-            Bound::Below,
-            s.rw_h_limit_nms * (1.0 - SATURATION_REL_TOL),
-            f.rw_h_max_abs_nms,
-            "no samples",
-        ),
-    ]
+    limits(Kind::Goal).iter().map(|l| check(l, f, s)).collect()
 }
 
 /// Orbital period of a two-body orbit of semi-major axis `a_m` [s].
@@ -610,9 +468,9 @@ mod tests {
         assert_eq!(f.ape_p9973_deg, None);
         assert!(f.window_note.as_deref().unwrap().contains("no handover"));
         let req = requirements(&f, &settings());
-        let ape = req.iter().find(|c| c.figure == "ape_p9973_deg").unwrap();
+        let ape = req.iter().find(|c| c.figure == Figure::Ape).unwrap();
         assert!(!ape.pass && ape.note.as_deref().unwrap().contains("no handover"));
-        assert!(req.iter().find(|c| c.figure == "detumble_time_s").unwrap().pass);
+        assert!(req.iter().find(|c| c.figure == Figure::DetumbleTime).unwrap().pass);
 
         tr = synthetic(550);
         let f = compute(&tr, &settings());
@@ -647,12 +505,12 @@ mod tests {
         assert_eq!(f.detumble_time_s, None);
         let req = requirements(&f, &st);
         assert!(!req[0].pass);
-        let rw = req.iter().find(|c| c.figure == "rw_h_max_abs_nms").unwrap();
+        let rw = req.iter().find(|c| c.figure == Figure::RwHMaxAbs).unwrap();
         assert_eq!(rw.value, Some(18.0));
         assert!(!rw.pass);
         assert!(f.rate_error_p9973_rad_s.unwrap().is_nan());
         let g = goals(&f, &st);
-        let re = g.iter().find(|c| c.figure == "rate_error_p9973_rad_s").unwrap();
+        let re = g.iter().find(|c| c.figure == Figure::RateError).unwrap();
         assert!(!re.pass && re.note.as_deref().unwrap().contains("NaN"));
     }
 

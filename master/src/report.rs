@@ -1,8 +1,10 @@
 //! The files of a run: `metrics.json`, `report.md`, `log.txt` and the plots, and the summary
 //! printed on the terminal.
 
-use crate::metrics::{Bound, Check, Figures, MetricSettings, P_3SIGMA};
+use crate::figures::Figure;
+use crate::metrics::{Check, Figures, MetricSettings, P_3SIGMA};
 use crate::mission::{MissionPlan, RunReport};
+use cosim::system::SystemPlan;
 use cosim::system::ValueOrigin;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -43,13 +45,6 @@ fn with_unit(x: Option<f64>, unit: &str, orbit_s: Option<f64>) -> String {
     }
 }
 
-fn bound_str(b: Bound) -> &'static str {
-    match b {
-        Bound::Below => "<",
-        Bound::AtMost => "≤",
-    }
-}
-
 fn check_json(c: &Check) -> Value {
     json!({
         "description": c.description,
@@ -72,25 +67,17 @@ pub fn metrics_json(mission: &MissionPlan, r: &RunReport) -> Value {
     let reqs: serde_json::Map<String, Value> =
         r.requirements.iter().map(|c| (c.figure.to_string(), check_json(c))).collect();
     let goals: serde_json::Map<String, Value> = r.goals.iter().map(|c| (c.figure.to_string(), check_json(c))).collect();
-    json!({
+    let mut m = json!({
         "completed": r.completed,
         "error": r.failure.as_ref().map(|x| x.message.clone()),
         "system": plan.ssd_label,
         "scenario": plan.scenario.description,
         "seed": plan.scenario.seed,
         "stop_time_s": plan.scenario.stop_time_s,
-        "detumble_time_s": g(|f| f.detumble_time_s),
-        "handover_time_s": g(|f| f.handover_time_s),
-        "ape_p9973_deg": g(|f| f.ape_p9973_deg),
-        "rpe_p9973_deg_s": g(|f| f.rpe_p9973_deg_s),
-        "ad_error_p9973_deg": g(|f| f.ad_error_p9973_deg),
-        "rate_error_p9973_rad_s": g(|f| f.rate_error_p9973_rad_s),
-        "rw_h_max_abs_nms": g(|f| f.rw_h_max_abs_nms),
-        "mtq_saturated_fraction": g(|f| f.mtq_saturated_fraction),
         "sim_time_s": r.sim_time_s,
         "wall_time_s": r.wall_time_s,
-        "detumble_time_orbits": orbits(g(|f| f.detumble_time_s)),
-        "handover_time_orbits": orbits(g(|f| f.handover_time_s)),
+        "detumble_time_orbits": orbits(f.and_then(|f| Figure::DetumbleTime.of(f))),
+        "handover_time_orbits": orbits(f.and_then(|f| Figure::HandoverTime.of(f))),
         "orbit_period_s": s.map(|s| s.orbit_period_s),
         "settling_time_s": s.map(|s| s.settling_time_s),
         "percentile": P_3SIGMA,
@@ -101,7 +88,6 @@ pub fn metrics_json(mission: &MissionPlan, r: &RunReport) -> Value {
             "pointing_fraction": f.and_then(|f| f.window_pointing_fraction),
             "note": f.and_then(|f| f.window_note.clone()),
         },
-        "ape_settled_time_s": g(|f| f.ape_settled_time_s),
         "maxima": {
             "ape_max_deg": g(|f| f.ape_max_deg),
             "rpe_max_deg_s": g(|f| f.rpe_max_deg_s),
@@ -120,7 +106,13 @@ pub fn metrics_json(mission: &MissionPlan, r: &RunReport) -> Value {
         "requirements_pass": r.requirements_pass(),
         "requirements": reqs,
         "goals": goals,
-    })
+    });
+    // every figure of the table, by its key
+    let top = m.as_object_mut().expect("an object");
+    for fig in Figure::ALL {
+        top.insert(fig.key().into(), json!(f.and_then(|f| fig.of(f))));
+    }
+    m
 }
 
 fn table(out: &mut String, checks: &[Check], s: Option<&MetricSettings>, head: [&str; 4]) {
@@ -137,7 +129,7 @@ fn table(out: &mut String, checks: &[Check], s: Option<&MetricSettings>, head: [
             out,
             "| {} | {} {} | {} | {} |",
             c.description.replace('|', "\\|"),
-            bound_str(c.bound),
+            c.bound.symbol(),
             with_unit(Some(c.limit), c.unit, orbit),
             value,
             if c.pass { "pass" } else { "**FAIL**" }
@@ -145,10 +137,40 @@ fn table(out: &mut String, checks: &[Check], s: Option<&MetricSettings>, head: [
     }
 }
 
-/// `report.md`.
+/// `report.md`, section by section.
 pub fn report_md(mission: &MissionPlan, r: &RunReport, plots: &[PathBuf]) -> String {
-    let plan = &mission.system;
     let mut o = String::new();
+    run_status(&mut o, r);
+    system_section(&mut o, &mission.system);
+    match (&r.figures, r.settings.as_ref()) {
+        (Some(f), Some(s)) => {
+            let _ = writeln!(o, "\n## Requirements (seed, MISSION.md)\n");
+            table(&mut o, &r.requirements, Some(s), ["requirement", "limit", "value", "result"]);
+            let _ = writeln!(o, "\n## Goals on the default scenario (MISSION.md)\n");
+            table(&mut o, &r.goals, Some(s), ["goal", "limit", "reached", "result"]);
+            further_figures(&mut o, r, f, s);
+            definitions(&mut o, r);
+        }
+        _ => {
+            let _ = writeln!(
+                o,
+                "\n## Mission figures\n\nNot computed: {}.",
+                r.metrics_note.as_deref().unwrap_or("unknown reason")
+            );
+        }
+    }
+    if !plots.is_empty() {
+        let _ = writeln!(o, "\n## Plots\n");
+        for p in plots {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let _ = writeln!(o, "![{name}](plots/{name})\n");
+        }
+    }
+    o
+}
+
+/// The title and whether the run completed.
+fn run_status(o: &mut String, r: &RunReport) {
     let _ = writeln!(o, "# ADCS co-simulation report\n");
     match &r.failure {
         None => {
@@ -169,6 +191,10 @@ pub fn report_md(mission: &MissionPlan, r: &RunReport, plots: &[PathBuf]) -> Str
             let _ = writeln!(o, "```\n{}\n```\n", f.message);
         }
     }
+}
+
+/// The system: components, FMUs, steps, parameter values and the coupling.
+fn system_section(o: &mut String, plan: &SystemPlan) {
     let _ = writeln!(o, "- System: {} ({}), {} connections", plan.name, plan.ssd_label, plan.connection_count);
     if let Some(d) = &plan.scenario.description {
         let _ = writeln!(o, "- Scenario: {d}");
@@ -221,108 +247,81 @@ pub fn report_md(mission: &MissionPlan, r: &RunReport, plots: &[PathBuf]) -> Str
         let _ =
             writeln!(o, "\nUnconnected inputs (they keep their start values): {}", plan.unconnected_inputs.join(", "));
     }
-    let s = r.settings.as_ref();
-    match (&r.figures, s) {
-        (Some(f), Some(s)) => {
-            let _ = writeln!(o, "\n## Requirements (seed, MISSION.md)\n");
-            table(&mut o, &r.requirements, Some(s), ["requirement", "limit", "value", "result"]);
-            let _ = writeln!(o, "\n## Goals on the default scenario (MISSION.md)\n");
-            table(&mut o, &r.goals, Some(s), ["goal", "limit", "reached", "result"]);
-            let _ = writeln!(o, "\n## Further figures\n");
-            let _ = writeln!(o, "- Orbital period {} s (from the plant's `orbit_a`)", num(s.orbit_period_s));
-            if f.start_time_s != 0.0 {
-                let _ = writeln!(
-                    o,
-                    "- The run starts at t = {} s; the times below are counted from there",
-                    num(f.start_time_s)
-                );
-            }
-            let _ = writeln!(
-                o,
-                "- Detumbling (true ‖ω‖ ≤ {} rad/s): {}",
-                num(s.detumble_rate_rad_s),
-                with_unit(f.detumble_time_s, "s", Some(s.orbit_period_s))
-            );
-            let _ = writeln!(
-                o,
-                "- Handover (GNC mode POINTING): {}",
-                with_unit(f.handover_time_s, "s", Some(s.orbit_period_s))
-            );
-            let _ = writeln!(
-                o,
-                "- Evaluation window: from handover + settling time {} s = {} to {} s: {} samples, {} of them in POINTING{}",
-                num(s.settling_time_s),
-                with_unit(f.window_start_s, "s", None),
-                num(r.sim_time_s),
-                f.window_samples,
-                f.window_pointing_fraction.map_or("—".into(), |x| format!("{}%", num(100.0 * x))),
-                f.window_note.as_ref().map_or(String::new(), |n| format!(" — {n}"))
-            );
-            let settled = match (f.ape_settled_time_s, f.window_start_s) {
-                (Some(ts), Some(w)) if ts <= w => format!("{} s, before the window starts: the settling time covers the acquisition slew", num(ts)),
-                (Some(ts), Some(_)) => format!("{} s, **after** the window starts: the window includes the acquisition slew (settling time too short for this run)", num(ts)),
-                (None, Some(_)) => "never until the end of the run".into(),
-                _ => "—".into(),
-            };
-            let _ = writeln!(
-                o,
-                "- After the handover, the APE stays below {} deg from t = {settled}",
-                num(crate::metrics::APE_REQUIREMENT_DEG)
-            );
-            let _ = writeln!(
-                o,
-                "- Maxima in the window: APE {}, RPE {}, determination error {}, rate error {}",
-                with_unit(f.ape_max_deg, "deg", None),
-                with_unit(f.rpe_max_deg_s, "deg/s", None),
-                with_unit(f.ad_error_max_deg, "deg", None),
-                with_unit(f.rate_error_max_rad_s, "rad/s", None)
-            );
-            let _ = writeln!(
-                o,
-                "- Wheel: max |h_rw| = {} (limit {} N m s)",
-                with_unit(f.rw_h_max_abs_nms, "N m s", None),
-                num(s.rw_h_limit_nms)
-            );
-            let _ = writeln!(
-                o,
-                "- Magnetorquers: at their ±{} A m² limit (any axis) in {} of the samples of the whole run",
-                num(s.mtq_max_am2),
-                f.mtq_saturated_fraction.map_or("—".into(), |x| format!("{}%", num(100.0 * x)))
-            );
-            let _ = writeln!(o, "\n## Definitions\n");
-            let _ = writeln!(
-                o,
-                "- Figures are computed from the truth the run recorded: the plant's `A_BN`, `omega_BN_B`, `h_rw`, `m_applied` and \
-                 the GNC's `A_BN_est`, `omega_BN_B_est`, `mode`, sampled at every common communication point ({} samples).",
-                r.trajectory.len()
-            );
-            let _ = writeln!(o, "- APE: principal angle between the true A_BN and the GNC's A_BN_target (identity by default); RPE: the true ‖ω‖ in deg/s; determination error: principal angle between A_BN_est and A_BN; rate error: ‖ω_est − ω‖.");
-            let _ = writeln!(
-                o,
-                "- Principal angle θ of R = A₁A₂ᵀ: atan2(‖vee(R − Rᵀ)‖/2, (tr R − 1)/2), exact near 0 and π."
-            );
-            let _ = writeln!(o, "- 3σ: the {}th percentile of the window's samples, linear interpolation between closest ranks (Hyndman & Fan type 7, numpy's default).", num(100.0 * P_3SIGMA));
-            let _ = writeln!(
-                o,
-                "- The pointing figures fail when there is no handover or no sample after handover + settling."
-            );
-        }
-        _ => {
-            let _ = writeln!(
-                o,
-                "\n## Mission figures\n\nNot computed: {}.",
-                r.metrics_note.as_deref().unwrap_or("unknown reason")
-            );
-        }
+}
+
+/// The figures beside the requirements and goals: times, window, maxima, actuators.
+fn further_figures(o: &mut String, r: &RunReport, f: &Figures, s: &MetricSettings) {
+    let _ = writeln!(o, "\n## Further figures\n");
+    let _ = writeln!(o, "- Orbital period {} s (from the plant's `orbit_a`)", num(s.orbit_period_s));
+    if f.start_time_s != 0.0 {
+        let _ =
+            writeln!(o, "- The run starts at t = {} s; the times below are counted from there", num(f.start_time_s));
     }
-    if !plots.is_empty() {
-        let _ = writeln!(o, "\n## Plots\n");
-        for p in plots {
-            let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-            let _ = writeln!(o, "![{name}](plots/{name})\n");
-        }
-    }
-    o
+    let _ = writeln!(
+        o,
+        "- Detumbling (true ‖ω‖ ≤ {} rad/s): {}",
+        num(s.detumble_rate_rad_s),
+        with_unit(f.detumble_time_s, "s", Some(s.orbit_period_s))
+    );
+    let _ =
+        writeln!(o, "- Handover (GNC mode POINTING): {}", with_unit(f.handover_time_s, "s", Some(s.orbit_period_s)));
+    let _ = writeln!(
+        o,
+        "- Evaluation window: from handover + settling time {} s = {} to {} s: {} samples, {} of them in POINTING{}",
+        num(s.settling_time_s),
+        with_unit(f.window_start_s, "s", None),
+        num(r.sim_time_s),
+        f.window_samples,
+        f.window_pointing_fraction.map_or("—".into(), |x| format!("{}%", num(100.0 * x))),
+        f.window_note.as_ref().map_or(String::new(), |n| format!(" — {n}"))
+    );
+    let settled = match (f.ape_settled_time_s, f.window_start_s) {
+        (Some(ts), Some(w)) if ts <= w => format!("{} s, before the window starts: the settling time covers the acquisition slew", num(ts)),
+        (Some(ts), Some(_)) => format!("{} s, **after** the window starts: the window includes the acquisition slew (settling time too short for this run)", num(ts)),
+        (None, Some(_)) => "never until the end of the run".into(),
+        _ => "—".into(),
+    };
+    let _ = writeln!(
+        o,
+        "- After the handover, the APE stays below {} deg from t = {settled}",
+        num(crate::metrics::APE_REQUIREMENT_DEG)
+    );
+    let _ = writeln!(
+        o,
+        "- Maxima in the window: APE {}, RPE {}, determination error {}, rate error {}",
+        with_unit(f.ape_max_deg, "deg", None),
+        with_unit(f.rpe_max_deg_s, "deg/s", None),
+        with_unit(f.ad_error_max_deg, "deg", None),
+        with_unit(f.rate_error_max_rad_s, "rad/s", None)
+    );
+    let _ = writeln!(
+        o,
+        "- Wheel: max |h_rw| = {} (limit {} N m s)",
+        with_unit(f.rw_h_max_abs_nms, "N m s", None),
+        num(s.rw_h_limit_nms)
+    );
+    let _ = writeln!(
+        o,
+        "- Magnetorquers: at their ±{} A m² limit (any axis) in {} of the samples of the whole run",
+        num(s.mtq_max_am2),
+        f.mtq_saturated_fraction.map_or("—".into(), |x| format!("{}%", num(100.0 * x)))
+    );
+}
+
+/// How the figures are defined.
+fn definitions(o: &mut String, r: &RunReport) {
+    let _ = writeln!(o, "\n## Definitions\n");
+    let _ = writeln!(
+        o,
+        "- Figures are computed from the truth the run recorded: the plant's `A_BN`, `omega_BN_B`, `h_rw`, `m_applied` and \
+         the GNC's `A_BN_est`, `omega_BN_B_est`, `mode`, sampled at every common communication point ({} samples).",
+        r.trajectory.len()
+    );
+    let _ = writeln!(o, "- APE: principal angle between the true A_BN and the GNC's A_BN_target (identity by default); RPE: the true ‖ω‖ in deg/s; determination error: principal angle between A_BN_est and A_BN; rate error: ‖ω_est − ω‖.");
+    let _ = writeln!(o, "- Principal angle θ of R = A₁A₂ᵀ: atan2(‖vee(R − Rᵀ)‖/2, (tr R − 1)/2), exact near 0 and π.");
+    let _ = writeln!(o, "- 3σ: the {}th percentile of the window's samples, linear interpolation between closest ranks (Hyndman & Fan type 7, numpy's default).", num(100.0 * P_3SIGMA));
+    let _ =
+        writeln!(o, "- The pointing figures fail when there is no handover or no sample after handover + settling.");
 }
 
 /// The requirement and goal tables as plain text for the terminal.
@@ -337,7 +336,7 @@ pub fn summary_text(r: &RunReport) -> String {
         let w = checks.iter().map(|c| c.description.chars().count()).max().unwrap_or(10);
         for c in checks {
             let value = with_unit(c.value, c.unit, orbit);
-            let limit = format!("{} {}", bound_str(c.bound), with_unit(Some(c.limit), c.unit, orbit));
+            let limit = format!("{} {}", c.bound.symbol(), with_unit(Some(c.limit), c.unit, orbit));
             let pad = w - c.description.chars().count();
             let _ = writeln!(
                 o,
