@@ -18,6 +18,7 @@ use crate::model::{InstantiateContext, Model};
 use crate::model_description;
 use crate::resources::resource_dir_from_uri;
 use crate::state_machine::Call;
+use crate::table::VarTable;
 use crate::vars::Declarations;
 use fmi_sys::fmi2 as sys;
 use std::ffi::{c_char, c_int, CStr, CString};
@@ -93,7 +94,7 @@ fn arrays_ok<M: Model>(inst: &mut Instance<M>, fn_name: &str, n: usize, ptrs: &[
 
 pub fn declarations<M: Model>() -> Declarations {
     let mut d = Declarations::default();
-    let _ = M::declare(&mut d);
+    let _ = M::Vars::declare(&mut d);
     d
 }
 

@@ -176,7 +176,7 @@ impl<M: Model> Instance<M> {
         model: M,
     ) -> Self {
         let mut decl = Declarations::default();
-        let vars = M::declare(&mut decl);
+        let vars = <M::Vars as crate::table::VarTable>::declare(&mut decl);
         let guid = model_description::guid(&M::info(), &decl);
         let values = decl.initial_values();
         let access = Access::table(&decl);

@@ -1,21 +1,34 @@
 //! The one FMI 2.0 Co-Simulation export layer shared by every ADCS unit.
 //!
-//! A unit implements [`Model`] (its variables, set-up and step) and invokes
-//! [`export_fmi2!`] in its cdylib crate; everything else — the C symbols, the state machine,
+//! A unit declares its variables once with [`variables!`], implements [`Model`] (its set-up and
+//! step) and invokes [`export_fmi2!`] in its cdylib crate; everything else — the C symbols, the state machine,
 //! checked get/set, logging, FMU states, the model description and the GUID — lives here once.
 
 pub mod ffi;
+mod field_paths;
+pub mod handles;
 pub mod instance;
 pub mod model;
 pub mod model_description;
 pub mod resources;
 pub mod state_machine;
+pub mod table;
 pub mod vars;
 
 pub use fmi_sys;
+pub use handles::{Bool, Handle, Int, IntVec, Real, RealMat, RealVec, StartValue, VarValue};
 pub use model::{decode, encode, InstantiateContext, Log, Model, StepStatus};
 pub use model_description::ModelInfo;
-pub use vars::{Attr, Bool, Causality, Declarations, Int, IntVec, Real, RealMat, RealVec, Values};
+pub use table::{check_table, choose, VarTable};
+pub use vars::{Attr, Causality, Declarations, Values};
+
+/// What a unit's glue crate uses: `use adcs_fmi2::prelude::*;`.
+pub mod prelude {
+    pub use crate::{
+        choose, decode, encode, export_fmi2, variables, Bool, InstantiateContext, Int, IntVec, Log, Model, ModelInfo,
+        Real, RealMat, RealVec, Values, VarTable,
+    };
+}
 
 /// Exports every FMI 2.0 function (Co-Simulation, the common ones, and the Model Exchange
 /// ones answering `fmi2Error`) for the model type, plus `adcs_fmi2_model_description`.

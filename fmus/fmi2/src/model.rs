@@ -1,7 +1,9 @@
-//! What a unit implements to become an FMU: its variables, its set-up and its step.
+//! What a unit implements to become an FMU: its set-up and its step, over the variables of its
+//! table (`variables!`).
 
 use crate::model_description::{ModelInfo, LOG_EVENTS, LOG_STATUS_WARNING};
-use crate::vars::{Declarations, Values};
+use crate::table::VarTable;
+use crate::vars::Values;
 use std::path::PathBuf;
 
 /// Status a model call can report besides failure.
@@ -46,14 +48,11 @@ pub struct InstantiateContext {
 /// One FMI 2.0 Co-Simulation unit. Errors are plain strings that say what was wrong,
 /// the value seen and the value allowed; the export layer logs them and answers `fmi2Error`.
 pub trait Model: Sized + Send + 'static {
-    /// Handles to the unit's variables, built by `declare`.
-    type Vars: Send + 'static;
+    /// Handles to the unit's variables: the struct its `variables!` table defines, whose
+    /// declaration gives the model description, the GUID and the value checks.
+    type Vars: VarTable + Send + 'static;
 
     fn info() -> ModelInfo;
-
-    /// Declares every variable once: the model description, the GUID and the value checks
-    /// all derive from this.
-    fn declare(d: &mut Declarations) -> Self::Vars;
 
     /// A fresh model; load resources here, refuse what is missing.
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String>;

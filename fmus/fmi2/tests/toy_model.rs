@@ -4,15 +4,43 @@
 
 use adcs_fmi2::ffi;
 use adcs_fmi2::fmi_sys::fmi2 as sys;
-use adcs_fmi2::{Attr, Causality::*, Declarations, InstantiateContext, Log, Model, ModelInfo, Real, Values};
+use adcs_fmi2::{InstantiateContext, Log, Model, ModelInfo, Real, Values, VarTable};
 use std::ffi::CString;
 use std::ptr::null_mut;
 
-struct Vars {
-    gain: Real,
-    panic_at: Real,
-    u: Real,
-    y: Real,
+/// What the parameters fill (the model reads its values directly; the table is tested below).
+#[derive(Debug, PartialEq, serde::Serialize)]
+struct ToyParams {
+    gain: f64,
+    panic_at: f64,
+    mode: Mode,
+}
+
+impl Default for ToyParams {
+    fn default() -> Self {
+        ToyParams { gain: 2.0, panic_at: -1.0, mode: Mode::Hold }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+enum Mode {
+    Hold,
+    Add,
+}
+
+fn mode(code: i32) -> Result<Mode, String> {
+    adcs_fmi2::choose(code, &[(Mode::Hold, "hold"), (Mode::Add, "add")])
+}
+
+adcs_fmi2::variables! {
+    struct Vars;
+    params p: ToyParams;
+    outputs state: &f64;
+    gain: Real = "gain", Parameter(p.gain) unit "1" min 0.0 max 10.0, "gain";
+    panic_at: Real = "panic_at", Parameter(p.panic_at) unit "s", "panic when t reaches this";
+    u: Real = "u", Input(start 1.0) unit "1", "input";
+    y: Real = "y", Output(*state) unit "1", "state";
+    mode: adcs_fmi2::Int = "mode", Parameter(p.mode via mode, start 0) min 0 max 1, "0 hold, 1 add";
 }
 
 /// y(t+h) = y(t) + gain·u·h; panics when t reaches `panic_at` (> 0).
@@ -31,29 +59,21 @@ impl Model for Toy {
             default_stop_s: 1.0,
         }
     }
-    fn declare(d: &mut Declarations) -> Vars {
-        Vars {
-            gain: d.real("gain", Parameter, 2.0, Attr::unit("1").range(0.0, 10.0), "gain"),
-            panic_at: d.real("panic_at", Parameter, -1.0, Attr::unit("s"), "panic when t reaches this"),
-            u: d.real("u", Input, 1.0, Attr::unit("1"), "input"),
-            y: d.real("y", Output, 0.0, Attr::unit("1"), "state"),
-        }
-    }
     fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
         Ok(Toy { y: 0.0 })
     }
     fn setup(&mut self, v: &Vars, values: &mut Values, _t: f64, _log: &mut Log) -> Result<(), String> {
         self.y = 0.0;
-        values.set_real(v.y, 0.0);
+        v.write_outputs(values, &self.y);
         Ok(())
     }
     fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, _log: &mut Log) -> Result<(), String> {
-        let p = values.real(v.panic_at);
+        let p: f64 = values.get(v.panic_at);
         if p > 0.0 && t + 1e-12 >= p {
             panic!("toy model panics at t = {t}");
         }
-        self.y += values.real(v.gain) * values.real(v.u) * h;
-        values.set_real(v.y, self.y);
+        self.y += values.get::<_, f64>(v.gain) * values.get::<_, f64>(v.u) * h;
+        v.write_outputs(values, &self.y);
         Ok(())
     }
     fn save_state(&self) -> Result<Vec<u8>, String> {
@@ -258,4 +278,22 @@ fn instances_move_between_threads() {
     let ys: Vec<f64> = joins.into_iter().map(|j| j.join().unwrap()).collect();
     assert!(ys.iter().all(|y| y.to_bits() == ys[0].to_bits()));
     assert!((ys[0] - 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn the_table_declares_in_order_and_fills_the_params() {
+    adcs_fmi2::check_table::<Vars>();
+    let d = ffi::declarations::<Toy>();
+    let names: Vec<&str> = d.vars.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(names, ["gain", "panic_at", "u", "y", "mode"]);
+    assert_eq!((d.vars[0].min, d.vars[0].max, d.vars[4].max), (Some(0.0), Some(10.0), Some(1.0)));
+    assert!(d.vars[3].start.is_none());
+    let mut decl = adcs_fmi2::Declarations::default();
+    let v = Vars::declare(&mut decl);
+    let mut values = decl.initial_values();
+    values.set(v.mode, &1);
+    values.set(v.gain, &3.5);
+    assert_eq!(v.read_params(&values), Ok(ToyParams { gain: 3.5, panic_at: -1.0, mode: Mode::Add }));
+    values.set(v.mode, &2);
+    assert_eq!(v.read_params(&values), Err("mode = 2 refused: allowed are 0 (hold) and 1 (add)".to_string()));
 }
