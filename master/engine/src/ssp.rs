@@ -259,6 +259,45 @@ pub fn parse_ssd(xml: &str, file: &str, base_dir: Option<&Path>) -> Result<Ssd, 
             ),
         ));
     }
+    let (name, system, start_time_s, stop_time_s) = parse_root(&ctx, root)?;
+    let system_name = ctx.attr(system, "name")?.to_string();
+    let mut components: Vec<Component> = Vec::new();
+    let mut connections = Vec::new();
+    for c in elements(system) {
+        if is(&c, NS_SSD, "Elements") {
+            parse_elements(&ctx, c, &mut components)?;
+        } else if is(&c, NS_SSD, "Connections") {
+            parse_connections(&ctx, c, &mut connections)?;
+        } else if is(&c, NS_SSD, "Connectors") {
+            if elements(c).next().is_some() {
+                return Err(ctx.err(Some(c), "connectors of the system itself are not supported"));
+            }
+        } else if is(&c, NS_SSD, "ParameterBindings") {
+            return Err(
+                ctx.err(Some(c), "parameter bindings on the system are not supported: bind them on each component")
+            );
+        } else if is_annotation(&c)
+            || is(&c, NS_SSD, "SignalDictionaries")
+            || is(&c, NS_SSD, "Elements")
+            || is(&c, NS_SSD, "GraphicalElements")
+        {
+        } else {
+            return Err(ctx.err(Some(c), format!("unexpected element <{}> in ssd:System", qname(c))));
+        }
+    }
+    if components.is_empty() {
+        return Err(ctx.err(Some(system), "the system has no components"));
+    }
+    check_connections(&ctx, &components, &connections)?;
+    let connections = connections.into_iter().map(|(c, _)| c).collect();
+    Ok(Ssd { name, system_name, components, connections, start_time_s, stop_time_s })
+}
+
+/// The root element's version and name, its one ssd:System and its DefaultExperiment.
+fn parse_root<'a, 'i>(
+    ctx: &Ctx<'a>,
+    root: Node<'a, 'i>,
+) -> Result<(String, Node<'a, 'i>, Option<f64>, Option<f64>), SspError> {
     let version = ctx.attr(root, "version")?;
     if !matches!(version, "1.0" | "2.0") {
         return Err(ctx.err(Some(root), format!("version = {version:?}; supported: \"1.0\" (and \"2.0\")")));
@@ -288,80 +327,70 @@ pub fn parse_ssd(xml: &str, file: &str, base_dir: Option<&Path>) -> Result<Ssd, 
         }
     }
     let system = system.ok_or_else(|| ctx.err(Some(root), "no ssd:System element"))?;
-    let system_name = ctx.attr(system, "name")?.to_string();
-    let mut components: Vec<Component> = Vec::new();
-    let mut connections = Vec::new();
-    let mut connection_nodes = Vec::new();
-    for c in elements(system) {
-        if is(&c, NS_SSD, "Elements") {
-            for e in elements(c) {
-                if is(&e, NS_SSD, "Component") {
-                    let comp = parse_component(&ctx, e)?;
-                    if components.iter().any(|k| k.name == comp.name) {
-                        return Err(ctx.err(Some(e), format!("two components are named `{}`", comp.name)));
-                    }
-                    components.push(comp);
-                } else if is(&e, NS_SSD, "System") {
-                    return Err(ctx.err(Some(e), "nested ssd:System elements are not supported: flatten the system"));
-                } else if is(&e, NS_SSD, "SignalDictionaryReference") {
-                    return Err(ctx.err(Some(e), "signal dictionaries are not supported"));
-                } else {
-                    return Err(ctx.err(Some(e), format!("unexpected element <{}> in ssd:Elements", qname(e))));
-                }
+    Ok((name, system, start_time_s, stop_time_s))
+}
+
+/// The components of an ssd:Elements, each name once.
+fn parse_elements(ctx: &Ctx, c: Node, components: &mut Vec<Component>) -> Result<(), SspError> {
+    for e in elements(c) {
+        if is(&e, NS_SSD, "Component") {
+            let comp = parse_component(ctx, e)?;
+            if components.iter().any(|k| k.name == comp.name) {
+                return Err(ctx.err(Some(e), format!("two components are named `{}`", comp.name)));
             }
-        } else if is(&c, NS_SSD, "Connections") {
-            for e in elements(c) {
-                if !is(&e, NS_SSD, "Connection") {
-                    return Err(ctx.err(Some(e), format!("unexpected element <{}> in ssd:Connections", qname(e))));
-                }
-                let start_connector = ctx.attr(e, "startConnector")?.to_string();
-                let end_connector = ctx.attr(e, "endConnector")?.to_string();
-                let (Some(start_element), Some(end_element)) = (e.attribute("startElement"), e.attribute("endElement"))
-                else {
-                    return Err(ctx.err(
-                        Some(e),
-                        "a connection without startElement or endElement goes to the system's own connectors, which are not supported",
-                    ));
-                };
-                if elements(e).any(|x| {
-                    is(&x, NS_SSC, "LinearTransformation")
-                        || is(&x, NS_SSC, "BooleanMappingTransformation")
-                        || is(&x, NS_SSC, "IntegerMappingTransformation")
-                        || is(&x, NS_SSC, "EnumerationMappingTransformation")
-                }) {
-                    return Err(ctx.err(Some(e), "connection transformations are not supported"));
-                }
-                connections.push(Connection {
-                    start_element: start_element.to_string(),
-                    start_connector,
-                    end_element: end_element.to_string(),
-                    end_connector,
-                });
-                connection_nodes.push(e);
-            }
-        } else if is(&c, NS_SSD, "Connectors") {
-            if elements(c).next().is_some() {
-                return Err(ctx.err(Some(c), "connectors of the system itself are not supported"));
-            }
-        } else if is(&c, NS_SSD, "ParameterBindings") {
-            return Err(
-                ctx.err(Some(c), "parameter bindings on the system are not supported: bind them on each component")
-            );
-        } else if is_annotation(&c)
-            || is(&c, NS_SSD, "SignalDictionaries")
-            || is(&c, NS_SSD, "Elements")
-            || is(&c, NS_SSD, "GraphicalElements")
-        {
+            components.push(comp);
+        } else if is(&e, NS_SSD, "System") {
+            return Err(ctx.err(Some(e), "nested ssd:System elements are not supported: flatten the system"));
+        } else if is(&e, NS_SSD, "SignalDictionaryReference") {
+            return Err(ctx.err(Some(e), "signal dictionaries are not supported"));
         } else {
-            return Err(ctx.err(Some(c), format!("unexpected element <{}> in ssd:System", qname(c))));
+            return Err(ctx.err(Some(e), format!("unexpected element <{}> in ssd:Elements", qname(e))));
         }
     }
-    if components.is_empty() {
-        return Err(ctx.err(Some(system), "the system has no components"));
+    Ok(())
+}
+
+/// The connections of an ssd:Connections, with their nodes (for the messages).
+fn parse_connections<'a, 'i>(
+    ctx: &Ctx<'a>,
+    c: Node<'a, 'i>,
+    connections: &mut Vec<(Connection, Node<'a, 'i>)>,
+) -> Result<(), SspError> {
+    for e in elements(c) {
+        if !is(&e, NS_SSD, "Connection") {
+            return Err(ctx.err(Some(e), format!("unexpected element <{}> in ssd:Connections", qname(e))));
+        }
+        let start_connector = ctx.attr(e, "startConnector")?.to_string();
+        let end_connector = ctx.attr(e, "endConnector")?.to_string();
+        let (Some(start_element), Some(end_element)) = (e.attribute("startElement"), e.attribute("endElement")) else {
+            return Err(ctx.err(
+                Some(e),
+                "a connection without startElement or endElement goes to the system's own connectors, which are not supported",
+            ));
+        };
+        if elements(e).any(|x| {
+            is(&x, NS_SSC, "LinearTransformation")
+                || is(&x, NS_SSC, "BooleanMappingTransformation")
+                || is(&x, NS_SSC, "IntegerMappingTransformation")
+                || is(&x, NS_SSC, "EnumerationMappingTransformation")
+        }) {
+            return Err(ctx.err(Some(e), "connection transformations are not supported"));
+        }
+        let conn = Connection {
+            start_element: start_element.to_string(),
+            start_connector,
+            end_element: end_element.to_string(),
+            end_connector,
+        };
+        connections.push((conn, e));
     }
-    // connections between declared connectors, output to input, one driver per input
+    Ok(())
+}
+
+/// Connections between declared connectors, output to input, one driver per input.
+fn check_connections(ctx: &Ctx, components: &[Component], connections: &[(Connection, Node)]) -> Result<(), SspError> {
     let mut driven = HashSet::new();
-    for (conn, node) in connections.iter().zip(&connection_nodes) {
+    for (conn, node) in connections {
         let end = |element: &str, connector: &str, which: &str| -> Result<&Connector, SspError> {
             let comp = components.iter().find(|c| c.name == element).ok_or_else(|| {
                 ctx.err(Some(*node), format!("connection {conn}: no component named `{element}` ({which} element)"))
@@ -405,7 +434,7 @@ pub fn parse_ssd(xml: &str, file: &str, base_dir: Option<&Path>) -> Result<Ssd, 
             ));
         }
     }
-    Ok(Ssd { name, system_name, components, connections, start_time_s, stop_time_s })
+    Ok(())
 }
 
 fn parse_component(ctx: &Ctx, e: Node) -> Result<Component, SspError> {
