@@ -313,8 +313,8 @@ fn parse_root<'a, 'i>(
             }
             system = Some(c);
         } else if is(&c, NS_SSD, "DefaultExperiment") {
-            start_time_s = parse_f64(&ctx, c, "startTime")?;
-            stop_time_s = parse_f64(&ctx, c, "stopTime")?;
+            start_time_s = parse_f64(ctx, c, "startTime")?;
+            stop_time_s = parse_f64(ctx, c, "stopTime")?;
         } else if is_annotation(&c)
             || is(&c, NS_SSD, "Units")
             || is(&c, NS_SSD, "Enumerations")
