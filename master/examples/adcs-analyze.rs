@@ -83,6 +83,94 @@ fn db(z: &num_complex::Complex64) -> f64 {
     20.0 * z.norm().log10()
 }
 
+/// The Bode diagram of one axis: |L|, |S|, |T| in dB, and the phase of L.
+fn bode_panels(i: usize, la: &LoopAnalysis, omegas: &[f64], w_min: f64, w_max: f64) -> [Panel; 2] {
+    let pts =
+        |v: &[num_complex::Complex64]| -> Vec<(f64, f64)> { omegas.iter().zip(v).map(|(w, z)| (*w, db(z))).collect() };
+    let (ml, ms, mt) = (pts(&la.l), pts(&la.s), pts(&la.t));
+    let mags: Vec<f64> = ml.iter().chain(&ms).chain(&mt).map(|p| p.1.clamp(-120.0, 160.0)).collect();
+    let xw = Axis::log(w_min, w_max);
+    let mut pm =
+        Panel::new(&format!("axis {}: |L|, |S|, |T|", i + 1), "ω [rad/s]", "[dB]", xw, Axis::lin_fit(mags.iter()));
+    pm.series.push(Series { label: "L".into(), points: ml, color: COLORS[0] });
+    pm.series.push(Series { label: "S".into(), points: ms, color: COLORS[1] });
+    pm.series.push(Series { label: "T".into(), points: mt, color: COLORS[2] });
+    pm.hlines.push((0.0, String::new(), GREY));
+    pm.vlines.push((la.crossover_rad_s, format!("crossover {} rad/s", num(la.crossover_rad_s)), GREY));
+    let ph = unwrap_deg(&la.l);
+    let mut pp = Panel::new(
+        &format!("axis {}: phase of L (PM {} deg)", i + 1, num(la.phase_margin_deg)),
+        "ω [rad/s]",
+        "[deg]",
+        xw,
+        Axis::lin_fit(ph.iter().chain([-180.0].iter())),
+    );
+    pp.series.push(Series { label: "∠L".into(), points: omegas.iter().copied().zip(ph).collect(), color: COLORS[0] });
+    pp.hlines.push((-180.0, "−180°".into(), RED));
+    pp.vlines.push((la.crossover_rad_s, String::new(), GREY));
+    [pm, pp]
+}
+
+/// The Nyquist diagram of L near −1, with the unit circle.
+fn nyquist_panel(i: usize, la: &LoopAnalysis) -> Panel {
+    let win = 3.0;
+    let ny: Vec<(f64, f64)> =
+        la.l.iter().map(|z| (z.re, z.im)).filter(|(x, y)| x.abs() <= win && y.abs() <= win).collect();
+    let circle: Vec<(f64, f64)> = (0..=200)
+        .map(|k| {
+            let a = 2.0 * std::f64::consts::PI * k as f64 / 200.0;
+            (a.cos(), a.sin())
+        })
+        .collect();
+    let mirror: Vec<(f64, f64)> = ny.iter().map(|(x, y)| (*x, -*y)).collect();
+    let mut pn = Panel::new(
+        &format!(
+            "axis {}: Nyquist of L (GM {} dB, PM {} deg)",
+            i + 1,
+            num(la.gain_margin_db),
+            num(la.phase_margin_deg)
+        ),
+        "Re L",
+        "Im L",
+        Axis::lin(-win, win),
+        Axis::lin(-win, win),
+    );
+    pn.series.push(Series { label: "L(jω), ω > 0".into(), points: ny, color: COLORS[0] });
+    pn.series.push(Series { label: "ω < 0".into(), points: mirror, color: COLORS[5] });
+    pn.series.push(Series { label: "unit circle".into(), points: circle, color: GREY });
+    pn.marks.push((-1.0, 0.0, "−1".into(), RED));
+    pn
+}
+
+/// One row of the margins, in the report's table and on the terminal: axis, [J, kp, kd, delay].
+fn margins_row(md: &mut String, axis: usize, [j, kp, kd, d]: [f64; 4], l: &LoopAnalysis) {
+    let _ = writeln!(
+        md,
+        "| {} | {} | {} | {} | {} | {} at {} | {} at {} | {} |",
+        axis,
+        num(j),
+        num(kp),
+        num(kd),
+        num(d),
+        num(l.gain_margin_db),
+        num(l.phase_crossover_rad_s),
+        num(l.phase_margin_deg),
+        num(l.crossover_rad_s),
+        num(l.bandwidth_rad_s)
+    );
+    println!(
+        "{:<5} {:<8} {:<7} {:<7} {:<6} {:<21} {:<22} {}",
+        axis,
+        num(j),
+        num(kp),
+        num(kd),
+        num(d),
+        format!("{} @ {}", num(l.gain_margin_db), num(l.phase_crossover_rad_s)),
+        format!("{} @ {}", num(l.phase_margin_deg), num(l.crossover_rad_s)),
+        num(l.bandwidth_rad_s)
+    );
+}
+
 /// Runs the analysis, writes the plots and tables, prints the margins.
 fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
     let (j, kp, kd) = gains(a).map_err(Error::Run)?;
@@ -113,31 +201,7 @@ fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
         let la: LoopAnalysis = loop_analysis(j[i], kp[i], kd[i], t, a.delay, &omegas);
         let la_step = loop_analysis(j[i], kp[i], kd[i], t, a.delay + t, &[]);
         for (d, l) in [(a.delay, &la), (a.delay + t, &la_step)] {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {} | {} | {} at {} | {} at {} | {} |",
-                i + 1,
-                num(j[i]),
-                num(kp[i]),
-                num(kd[i]),
-                num(d),
-                num(l.gain_margin_db),
-                num(l.phase_crossover_rad_s),
-                num(l.phase_margin_deg),
-                num(l.crossover_rad_s),
-                num(l.bandwidth_rad_s)
-            );
-            println!(
-                "{:<5} {:<8} {:<7} {:<7} {:<6} {:<21} {:<22} {}",
-                i + 1,
-                num(j[i]),
-                num(kp[i]),
-                num(kd[i]),
-                num(d),
-                format!("{} @ {}", num(l.gain_margin_db), num(l.phase_crossover_rad_s)),
-                format!("{} @ {}", num(l.phase_margin_deg), num(l.crossover_rad_s)),
-                num(l.bandwidth_rad_s)
-            );
+            margins_row(&mut md, i + 1, [j[i], kp[i], kd[i], d], l);
         }
         axes_json.push(json!({
             "axis": i + 1, "inertia_kg_m2": j[i], "kp": kp[i], "kd": kd[i], "sample_time_s": t, "delay_s": a.delay,
@@ -145,65 +209,9 @@ fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
             "phase_margin_deg": la.phase_margin_deg, "crossover_rad_s": la.crossover_rad_s, "bandwidth_rad_s": la.bandwidth_rad_s,
             "with_one_step_delay": {"delay_s": a.delay + t, "gain_margin_db": la_step.gain_margin_db, "phase_margin_deg": la_step.phase_margin_deg},
         }));
-        // Bode: |L|, |S|, |T| in dB; phase of L
-        let pts = |v: &[num_complex::Complex64]| -> Vec<(f64, f64)> {
-            omegas.iter().zip(v).map(|(w, z)| (*w, db(z))).collect()
-        };
-        let (ml, ms, mt) = (pts(&la.l), pts(&la.s), pts(&la.t));
-        let mags: Vec<f64> = ml.iter().chain(&ms).chain(&mt).map(|p| p.1.clamp(-120.0, 160.0)).collect();
-        let xw = Axis::log(w_min, w_max);
-        let mut pm =
-            Panel::new(&format!("axis {}: |L|, |S|, |T|", i + 1), "ω [rad/s]", "[dB]", xw, Axis::lin_fit(mags.iter()));
-        pm.series.push(Series { label: "L".into(), points: ml, color: COLORS[0] });
-        pm.series.push(Series { label: "S".into(), points: ms, color: COLORS[1] });
-        pm.series.push(Series { label: "T".into(), points: mt, color: COLORS[2] });
-        pm.hlines.push((0.0, String::new(), GREY));
-        pm.vlines.push((la.crossover_rad_s, format!("crossover {} rad/s", num(la.crossover_rad_s)), GREY));
-        let ph = unwrap_deg(&la.l);
-        let mut pp = Panel::new(
-            &format!("axis {}: phase of L (PM {} deg)", i + 1, num(la.phase_margin_deg)),
-            "ω [rad/s]",
-            "[deg]",
-            xw,
-            Axis::lin_fit(ph.iter().chain([-180.0].iter())),
-        );
-        pp.series.push(Series {
-            label: "∠L".into(),
-            points: omegas.iter().copied().zip(ph).collect(),
-            color: COLORS[0],
-        });
-        pp.hlines.push((-180.0, "−180°".into(), RED));
-        pp.vlines.push((la.crossover_rad_s, String::new(), GREY));
-        files.push(
-            svg(&a.out.join(format!("bode_axis{}.svg", i + 1)), (1000, 800), 2, 1, &[pm, pp]).map_err(Error::Io)?,
-        );
-        // Nyquist of L near −1, with the unit circle
-        let win = 3.0;
-        let ny: Vec<(f64, f64)> =
-            la.l.iter().map(|z| (z.re, z.im)).filter(|(x, y)| x.abs() <= win && y.abs() <= win).collect();
-        let circle: Vec<(f64, f64)> = (0..=200)
-            .map(|k| {
-                let a = 2.0 * std::f64::consts::PI * k as f64 / 200.0;
-                (a.cos(), a.sin())
-            })
-            .collect();
-        let mirror: Vec<(f64, f64)> = ny.iter().map(|(x, y)| (*x, -*y)).collect();
-        let mut pn = Panel::new(
-            &format!(
-                "axis {}: Nyquist of L (GM {} dB, PM {} deg)",
-                i + 1,
-                num(la.gain_margin_db),
-                num(la.phase_margin_deg)
-            ),
-            "Re L",
-            "Im L",
-            Axis::lin(-win, win),
-            Axis::lin(-win, win),
-        );
-        pn.series.push(Series { label: "L(jω), ω > 0".into(), points: ny, color: COLORS[0] });
-        pn.series.push(Series { label: "ω < 0".into(), points: mirror, color: COLORS[5] });
-        pn.series.push(Series { label: "unit circle".into(), points: circle, color: GREY });
-        pn.marks.push((-1.0, 0.0, "−1".into(), RED));
+        let bode = bode_panels(i, &la, &omegas, w_min, w_max);
+        files.push(svg(&a.out.join(format!("bode_axis{}.svg", i + 1)), (1000, 800), 2, 1, &bode).map_err(Error::Io)?);
+        let pn = nyquist_panel(i, &la);
         files.push(svg(&a.out.join(format!("nyquist_axis{}.svg", i + 1)), (700, 700), 1, 1, &[pn]).map_err(Error::Io)?);
     }
     let _ = writeln!(
