@@ -110,25 +110,31 @@ struct McRunArgs {
     quiet: bool,
 }
 
+/// `adcs montecarlo merge`.
+fn merge(out: &std::path::Path, shards: &[PathBuf], plots: bool) -> ExitCode {
+    match adcs_master::montecarlo::summarize(shards, out, plots) {
+        Ok(s) => {
+            print_summary(out, &s);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("adcs: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn print_summary(out: &std::path::Path, s: &adcs_master::montecarlo::Summary) {
+    print!("{}", adcs_master::montecarlo::summary_text(s));
+    println!("summary: {}   report: {}", out.join("summary.json").display(), out.join("report.md").display());
+}
+
+/// `adcs montecarlo`: exit code 2 for bad options, 1 when refused or when a file cannot be written.
 fn montecarlo(cmd: McCommand) -> ExitCode {
     use adcs_master::campaign::Campaign;
     use adcs_master::montecarlo::{self as mc, McOptions};
     if let Some(McAction::Merge { out, shards, no_plots }) = cmd.action {
-        return match mc::summarize(&shards, &out, !no_plots) {
-            Ok(s) => {
-                print!("{}", mc::summary_text(&s));
-                println!(
-                    "summary: {}   report: {}",
-                    out.join("summary.json").display(),
-                    out.join("report.md").display()
-                );
-                ExitCode::SUCCESS
-            }
-            Err(e) => {
-                eprintln!("adcs: {e}");
-                ExitCode::from(1)
-            }
-        };
+        return merge(&out, &shards, !no_plots);
     }
     let a = cmd.run;
     let out = a.out.expect("--out is required");
@@ -166,39 +172,32 @@ fn montecarlo(cmd: McCommand) -> ExitCode {
             prepared.identity.stop_time_s
         );
     }
-    match mc::run_campaign(&prepared, &opts, &out) {
+    let r = match mc::run_campaign(&prepared, &opts, &out) {
+        Ok(r) => r,
         Err(e) => {
             eprintln!("adcs: {e}");
-            ExitCode::from(1)
+            return ExitCode::from(1);
         }
-        Ok(r) => {
-            if !a.quiet {
-                println!(
-                    "{} runs in {:.1} s of wall time ({:.3} s per run), {} failed",
-                    r.info.indices,
-                    r.info.wall_time_s,
-                    r.info.wall_time_s / (r.info.indices.max(1) as f64),
-                    r.info.failed
-                );
-            }
-            if let (Some(s), false) = (&r.summary, a.quiet) {
-                print!("{}", mc::summary_text(s));
-                println!(
-                    "summary: {}   report: {}",
-                    out.join("summary.json").display(),
-                    out.join("report.md").display()
-                );
-            } else if !a.quiet && r.summary.is_none() {
-                println!(
-                    "shard {}/{} written to {}; merge all shards with: adcs montecarlo merge --out DIR SHARD_DIR...",
-                    shard.0,
-                    shard.1,
-                    out.display()
-                );
-            }
-            ExitCode::SUCCESS
+    };
+    if !a.quiet {
+        let n = r.info.indices;
+        let wall = r.info.wall_time_s;
+        println!(
+            "{n} runs in {wall:.1} s of wall time ({:.3} s per run), {} failed",
+            wall / (n.max(1) as f64),
+            r.info.failed
+        );
+        match &r.summary {
+            Some(s) => print_summary(&out, s),
+            None => println!(
+                "shard {}/{} written to {}; merge all shards with: adcs montecarlo merge --out DIR SHARD_DIR...",
+                shard.0,
+                shard.1,
+                out.display()
+            ),
         }
     }
+    ExitCode::SUCCESS
 }
 
 fn describe(mission: &MissionPlan) -> String {

@@ -262,11 +262,13 @@ impl Loaded {
     }
 }
 
+/// Reads the shard folders back: their identities (one campaign), records (each run once)
+/// and samples (each run's with its record), and checks that every run of the campaign is there.
 pub(super) fn load(dirs: &[PathBuf]) -> Result<Loaded, crate::Error> {
     if dirs.is_empty() {
         return Err(crate::Error::Run("merge: no shard folder given".into()));
     }
-    let mut shards = Vec::new();
+    let mut shards: Vec<ShardInfo> = Vec::new();
     let mut by_index: BTreeMap<u64, (RunRecord, usize)> = BTreeMap::new();
     let mut pooled: [Vec<f64>; 4] = Default::default();
     let mut have_samples: BTreeMap<u64, usize> = BTreeMap::new();
@@ -279,56 +281,94 @@ pub(super) fn load(dirs: &[PathBuf]) -> Result<Loaded, crate::Error> {
             return Err(io_err(&sj, format!("format {:?}, expected {SHARD_FORMAT:?}", info.format)));
         }
         if let Some(first) = shards.first() {
-            let first: &ShardInfo = first;
-            if first.identity != info.identity {
-                let a = serde_json::to_value(&first.identity).expect("plain");
-                let b = serde_json::to_value(&info.identity).expect("plain");
-                let what: Vec<String> = a
-                    .as_object()
-                    .expect("object")
-                    .iter()
-                    .filter(|(k, v)| b.get(k.as_str()) != Some(v))
-                    .map(|(k, _)| k.clone())
-                    .collect();
-                return Err(crate::Error::Run(format!(
-                    "merge: {} and {} are shards of different campaigns (they differ in: {}); run every shard with the same campaign, --runs and FMUs",
-                    dirs[0].display(),
-                    dir.display(),
-                    what.join(", ")
-                )));
-            }
+            check_same_campaign(first, &info, &dirs[0], dir)?;
         }
-        let rp = dir.join("runs.jsonl");
-        let f = std::fs::File::open(&rp).map_err(|e| io_err(&rp, e))?;
-        for (n, line) in std::io::BufReader::new(f).lines().enumerate() {
-            let line = line.map_err(|e| io_err(&rp, e))?;
-            if line.trim().is_empty() {
-                continue;
-            }
-            let r: RunRecord = serde_json::from_str(&line).map_err(|e| io_err(&rp, format!("line {}: {e}", n + 1)))?;
-            if let Some((_, other)) = by_index.get(&r.index) {
-                return Err(crate::Error::Run(format!(
-                    "merge: run {} is in both {} and {}",
-                    r.index,
-                    dirs[*other].display(),
-                    dir.display()
-                )));
-            }
-            by_index.insert(r.index, (r, d));
-        }
-        let sp = dir.join("samples.bin");
-        let bytes = std::fs::read(&sp).map_err(|e| io_err(&sp, e))?;
-        for (index, series) in decode_samples(&bytes).map_err(|e| io_err(&sp, e))? {
-            if have_samples.insert(index, d).is_some() {
-                return Err(io_err(&sp, format!("the samples of run {index} appear twice")));
-            }
-            for (k, s) in series.into_iter().enumerate() {
-                pooled[k].extend(s);
-            }
-        }
+        read_runs(dirs, d, &mut by_index)?;
+        read_samples(dir, d, &mut pooled, &mut have_samples)?;
         shards.push(info);
     }
-    let n = shards[0].identity.runs;
+    check_complete(dirs, shards[0].identity.runs, &by_index, &have_samples)?;
+    // f64::total_cmp is a total order (equal keys are equal bits), so the parallel sort gives
+    // the same vector as any other sort: the summary stays byte-identical
+    for p in pooled.iter_mut() {
+        rayon::slice::ParallelSliceMut::par_sort_unstable_by(p.as_mut_slice(), f64::total_cmp);
+    }
+    Ok(Loaded { shards, records: by_index.into_values().map(|(r, _)| r).collect(), pooled })
+}
+
+/// Shards merge only when their identities are equal; the message names what differs.
+fn check_same_campaign(first: &ShardInfo, info: &ShardInfo, first_dir: &Path, dir: &Path) -> Result<(), crate::Error> {
+    if first.identity != info.identity {
+        let a = serde_json::to_value(&first.identity).expect("plain");
+        let b = serde_json::to_value(&info.identity).expect("plain");
+        let what: Vec<String> = a
+            .as_object()
+            .expect("object")
+            .iter()
+            .filter(|(k, v)| b.get(k.as_str()) != Some(v))
+            .map(|(k, _)| k.clone())
+            .collect();
+        return Err(crate::Error::Run(format!(
+                "merge: {} and {} are shards of different campaigns (they differ in: {}); run every shard with the same campaign, --runs and FMUs",
+                first_dir.display(),
+                dir.display(),
+                what.join(", ")
+            )));
+    }
+    Ok(())
+}
+
+/// The records of shard `d` (`runs.jsonl`), each run in one shard only.
+fn read_runs(dirs: &[PathBuf], d: usize, by_index: &mut BTreeMap<u64, (RunRecord, usize)>) -> Result<(), crate::Error> {
+    let dir = &dirs[d];
+    let rp = dir.join("runs.jsonl");
+    let f = std::fs::File::open(&rp).map_err(|e| io_err(&rp, e))?;
+    for (n, line) in std::io::BufReader::new(f).lines().enumerate() {
+        let line = line.map_err(|e| io_err(&rp, e))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let r: RunRecord = serde_json::from_str(&line).map_err(|e| io_err(&rp, format!("line {}: {e}", n + 1)))?;
+        if let Some((_, other)) = by_index.get(&r.index) {
+            return Err(crate::Error::Run(format!(
+                "merge: run {} is in both {} and {}",
+                r.index,
+                dirs[*other].display(),
+                dir.display()
+            )));
+        }
+        by_index.insert(r.index, (r, d));
+    }
+    Ok(())
+}
+
+/// The samples of shard `d` (`samples.bin`), appended to the pooled series.
+fn read_samples(
+    dir: &Path,
+    d: usize,
+    pooled: &mut [Vec<f64>; 4],
+    have_samples: &mut BTreeMap<u64, usize>,
+) -> Result<(), crate::Error> {
+    let sp = dir.join("samples.bin");
+    let bytes = std::fs::read(&sp).map_err(|e| io_err(&sp, e))?;
+    for (index, series) in decode_samples(&bytes).map_err(|e| io_err(&sp, e))? {
+        if have_samples.insert(index, d).is_some() {
+            return Err(io_err(&sp, format!("the samples of run {index} appear twice")));
+        }
+        for (k, s) in series.into_iter().enumerate() {
+            pooled[k].extend(s);
+        }
+    }
+    Ok(())
+}
+
+/// Every run of the campaign has its record, none beyond it, and its samples from the same shard.
+fn check_complete(
+    dirs: &[PathBuf],
+    n: u64,
+    by_index: &BTreeMap<u64, (RunRecord, usize)>,
+    have_samples: &BTreeMap<u64, usize>,
+) -> Result<(), crate::Error> {
     let missing: Vec<u64> = (0..n).filter(|i| !by_index.contains_key(i)).collect();
     if !missing.is_empty() {
         let shown: Vec<String> = missing.iter().take(10).map(|i| i.to_string()).collect();
@@ -342,7 +382,7 @@ pub(super) fn load(dirs: &[PathBuf]) -> Result<Loaded, crate::Error> {
     if let Some(extra) = by_index.keys().find(|&&i| i >= n) {
         return Err(crate::Error::Run(format!("merge: run {extra} is beyond the campaign's {n} runs")));
     }
-    for (i, (_, d)) in &by_index {
+    for (i, (_, d)) in by_index {
         if have_samples.get(i) != Some(d) {
             return Err(crate::Error::Run(format!(
                 "merge: the samples of run {i} are missing from {}",
@@ -350,10 +390,5 @@ pub(super) fn load(dirs: &[PathBuf]) -> Result<Loaded, crate::Error> {
             )));
         }
     }
-    // f64::total_cmp is a total order (equal keys are equal bits), so the parallel sort gives
-    // the same vector as any other sort: the summary stays byte-identical
-    for p in pooled.iter_mut() {
-        rayon::slice::ParallelSliceMut::par_sort_unstable_by(p.as_mut_slice(), f64::total_cmp);
-    }
-    Ok(Loaded { shards, records: by_index.into_values().map(|(r, _)| r).collect(), pooled })
+    Ok(())
 }
