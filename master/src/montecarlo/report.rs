@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 // plots and report
 
 pub(super) fn limits_of(s: &Summary, key: Figure) -> (Option<&CampaignCheck>, Option<&CampaignCheck>) {
-    (s.requirements.iter().find(|c| c.figure == key), s.goals.iter().find(|c| c.figure == key))
+    (s.requirements.iter().find(|c| c.check.figure == key), s.goals.iter().find(|c| c.check.figure == key))
 }
 
 /// At most `m` points of the empirical CDF of sorted `x`, denser in the top 1 %.
@@ -96,8 +96,8 @@ pub(super) fn campaign_plots(dir: &Path, s: &Summary, l: &Loaded) -> Result<Vec<
         let mut refs: Vec<f64> = Vec::new();
         refs.extend(values.first());
         refs.extend(values.last());
-        refs.extend(req.map(|c| c.limit));
-        refs.extend(goal.map(|c| c.limit));
+        refs.extend(req.map(|c| c.check.limit));
+        refs.extend(goal.map(|c| c.check.limit));
         let log = is_pooled;
         let x = if log {
             if let Some(v) = values.get(values.partition_point(|v| *v <= 0.0)) {
@@ -118,10 +118,10 @@ pub(super) fn campaign_plots(dir: &Path, s: &Summary, l: &Loaded) -> Result<Vec<
         let what = if is_pooled { "samples of all runs' evaluation windows" } else { "runs" };
         let mut vl: Vec<(f64, String, plotters::style::RGBColor)> = Vec::new();
         if let Some(c) = req {
-            vl.push((c.limit, format!("requirement {} {}", num(c.limit), unit), RED));
+            vl.push((c.check.limit, format!("requirement {} {}", num(c.check.limit), unit), RED));
         }
         if let Some(c) = goal {
-            vl.push((c.limit, format!("goal {} {}", num(c.limit), unit), COLORS[2]));
+            vl.push((c.check.limit, format!("goal {} {}", num(c.check.limit), unit), COLORS[2]));
         }
         if let Some(p) = fs.p9973 {
             vl.push((p, format!("99.73 % = {} {}", num(p), unit), GREY));
@@ -156,8 +156,8 @@ pub(super) fn check_row(c: Option<&CampaignCheck>, n: u64) -> (String, String, S
     match c {
         None => ("—".into(), "".into(), "".into()),
         Some(c) => (
-            format!("{} {} {}", c.bound.symbol(), num(c.limit), c.unit),
-            if c.pass { "**pass**".into() } else { "**FAIL**".into() },
+            format!("{} {} {}", c.check.bound.symbol(), num(c.check.limit), c.check.unit),
+            if c.check.pass { "**pass**".into() } else { "**FAIL**".into() },
             format!("{} / {n} ({} %)", c.runs_pass, num(100.0 * c.pass_rate)),
         ),
     }
@@ -278,7 +278,7 @@ fn requirements_table(o: &mut String, s: &Summary) {
     }
     for ch in s.requirements.iter().chain(&s.goals) {
         if let Some(note) = &ch.note {
-            let _ = writeln!(o, "\n- `{}` ({}): {note}", ch.figure, ch.description);
+            let _ = writeln!(o, "\n- `{}` ({}): {note}", ch.check.figure, ch.check.description);
         }
     }
 }
@@ -438,8 +438,9 @@ pub fn summary_text(s: &Summary) -> String {
     );
     for (title, list) in [("Seed requirements at 99.73 % over the campaign:", &s.requirements), ("Goals:", &s.goals)] {
         let _ = writeln!(o, "{title}");
-        let w = list.iter().map(|c| c.description.chars().count()).max().unwrap_or(10);
-        for c in list {
+        let w = list.iter().map(|c| c.check.description.chars().count()).max().unwrap_or(10);
+        for cc in list {
+            let c = &cc.check;
             let pad = w.saturating_sub(c.description.chars().count());
             let _ = writeln!(
                 o,
@@ -450,8 +451,8 @@ pub fn summary_text(s: &Summary) -> String {
                 c.bound.symbol(),
                 format!("{} {}", num(c.limit), c.unit),
                 if c.pass { "pass" } else { "FAIL" },
-                num(100.0 * c.pass_rate),
-                c.note.as_ref().map_or(String::new(), |n| format!("  ({n})"))
+                num(100.0 * cc.pass_rate),
+                cc.note.as_ref().map_or(String::new(), |n| format!("  ({n})"))
             );
         }
     }

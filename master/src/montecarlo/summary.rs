@@ -4,7 +4,7 @@ use super::io_err;
 use super::record::{CheckRecord, RunRecord};
 use super::report::{campaign_plots, report_md};
 use super::shard::{load, write_records, Identity, Loaded};
-use crate::figures::{limits, Bound, Figure, Kind, Pooling};
+use crate::figures::{limits, Figure, Kind, Pooling};
 use crate::metrics::P_3SIGMA;
 use adcs_core::stats::percentile_sorted;
 use serde::Serialize;
@@ -37,16 +37,12 @@ pub struct FigureSummary {
 /// A requirement or goal over the campaign.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CampaignCheck {
-    pub figure: Figure,
-    pub description: String,
-    pub unit: String,
-    pub bound: Bound,
-    /// The smallest limit of the runs (the wheel's limit is dispersed with the wheel).
-    pub limit: f64,
-    /// The figure's 99.73th percentile over the campaign.
-    pub value: Option<f64>,
-    /// The value meets the limit, and at most 0.27 % of the runs have no value.
-    pub pass: bool,
+    /// The check as a run's, over the campaign: the smallest limit of the runs (the wheel's
+    /// limit is dispersed with the wheel); the value is the figure's 99.73th percentile over
+    /// the campaign; it passes when the value meets the limit and at most 0.27 % of the runs
+    /// have no value.
+    #[serde(flatten)]
+    pub check: CheckRecord,
     pub runs_pass: u64,
     pub pass_rate: f64,
     pub runs_without_value: u64,
@@ -184,7 +180,7 @@ pub(super) fn campaign_checks(records: &[RunRecord], figures: &[FigureSummary], 
                     fs.runs_without_value
                 ));
             }
-            CampaignCheck {
+            let check = CheckRecord {
                 figure: key,
                 description,
                 unit,
@@ -192,6 +188,9 @@ pub(super) fn campaign_checks(records: &[RunRecord], figures: &[FigureSummary], 
                 limit: if limit.is_finite() { limit } else { 0.0 },
                 value,
                 pass: value_ok && fs.runs_without_value <= allowed,
+            };
+            CampaignCheck {
+                check,
                 runs_pass,
                 pass_rate: if n > 0 { runs_pass as f64 / n as f64 } else { 0.0 },
                 runs_without_value: fs.runs_without_value,
