@@ -1,6 +1,8 @@
 //! SVG plots with `plotters` (its SVG backend: text is left to the viewer, so no font library
 //! is needed on the machine that draws).
 
+use crate::figures::{limits, Figure, Kind};
+use crate::metrics::{MetricSettings, Trajectory};
 use crate::mission::RunReport;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::Shift;
@@ -267,7 +269,8 @@ pub fn svg(path: &Path, size: (u32, u32), rows: usize, cols: usize, panels: &[Pa
 }
 
 /// The plots of a run (ICD/issue list): ‖ω‖ with both thresholds; APE, RPE, determination and
-/// rate errors; magnetorquer dipoles; wheel momentum and torque; the mode timeline.
+/// rate errors with their requirements and goals (from the figures' table); magnetorquer
+/// dipoles; wheel momentum and torque; the mode timeline.
 pub fn mission_plots(dir: &Path, r: &RunReport) -> Result<Vec<PathBuf>, String> {
     let tr = &r.trajectory;
     let (Some(f), Some(s)) = (&r.figures, &r.settings) else { return Ok(vec![]) };
@@ -287,38 +290,58 @@ pub fn mission_plots(dir: &Path, r: &RunReport) -> Result<Vec<PathBuf>, String> 
     }
     let window: Vec<(f64, String, RGBColor)> =
         f.window_start_s.map(at).map(|w| (w, format!("evaluation from {w:.0} s"), GREY)).into_iter().collect();
-    let mut files = Vec::new();
+    Ok(vec![
+        svg(&dir.join("omega_norm.svg"), (1000, 560), 1, 1, &[omega_panel(tr, s, tx, &marks)])?,
+        svg(&dir.join("pointing_errors.svg"), (1200, 800), 2, 2, &pointing_panels(tr, s, tx, &window))?,
+        svg(&dir.join("magnetorquers.svg"), (1000, 500), 1, 1, &[magnetorquer_panel(tr, s, tx)])?,
+        svg(&dir.join("wheel.svg"), (1000, 700), 2, 1, &wheel_panels(tr, s, tx))?,
+        svg(&dir.join("mode.svg"), (1000, 300), 1, 1, &[mode_panel(tr, tx, marks)])?,
+    ])
+}
 
-    // 1. ‖ω‖ with both thresholds, log scale
+/// ‖ω‖ with both thresholds, log scale.
+fn omega_panel(tr: &Trajectory, s: &MetricSettings, tx: Axis, marks: &[(f64, String, RGBColor)]) -> Panel {
+    let t = &tr.t_s;
     let mut p =
         Panel::new("true body rate ‖ω‖", "t [s]", "‖ω‖ [rad/s]", tx, Axis::log_fit(tr.omega_norm_rad_s.iter(), 1e-7));
     p.series.push(Series { label: "‖ω‖".into(), points: decimate(t, &tr.omega_norm_rad_s), color: COLORS[0] });
     p.hlines.push((s.detumble_rate_rad_s, format!("detumbling threshold {} rad/s", s.detumble_rate_rad_s), RED));
     p.hlines.push((s.handover_rate_rad_s, format!("handover threshold {} rad/s", s.handover_rate_rad_s), COLORS[1]));
-    p.vlines = marks.clone();
-    files.push(svg(&dir.join("omega_norm.svg"), (1000, 560), 1, 1, &[p])?);
+    p.vlines = marks.to_vec();
+    p
+}
 
-    // 2. pointing and estimation errors
+/// The pointing and estimation errors, one panel per pooled figure, with its requirement and
+/// goal from the figures' table.
+fn pointing_panels(tr: &Trajectory, s: &MetricSettings, tx: Axis, window: &[(f64, String, RGBColor)]) -> Vec<Panel> {
+    let t = &tr.t_s;
     let rpe: Vec<f64> = tr.omega_norm_rad_s.iter().map(|w| w.to_degrees()).collect();
-    let mk = |title: &str, y_desc: &str, y: &[f64], req: Option<f64>, goal: f64, floor: f64| {
-        let mut p = Panel::new(title, "t [s]", y_desc, tx, Axis::log_fit(y.iter().chain([goal].iter()), floor));
-        p.series.push(Series { label: String::new(), points: decimate(t, y), color: COLORS[0] });
-        if let Some(r) = req {
-            p.hlines.push((r, format!("requirement {r}"), RED));
-        }
-        p.hlines.push((goal, format!("goal {goal}"), COLORS[2]));
-        p.vlines = window.clone();
-        p
-    };
-    let panels = [
-        mk("APE: true attitude vs target", "[deg]", &tr.ape_deg, Some(5.0), 0.5, 1e-6),
-        mk("RPE: true ‖ω‖", "[deg/s]", &rpe, Some(0.05), 0.005, 1e-7),
-        mk("attitude determination error", "[deg]", &tr.ad_error_deg, Some(1.0), 0.01, 1e-7),
-        mk("rate estimation error", "[rad/s]", &tr.rate_error_rad_s, None, 1e-5, 1e-9),
-    ];
-    files.push(svg(&dir.join("pointing_errors.svg"), (1200, 800), 2, 2, &panels)?);
+    let limit = |kind: Kind, f: Figure| limits(kind).iter().find(|l| l.figure == f).map(|l| l.limit(s));
+    Figure::POOLED
+        .iter()
+        .map(|&fig| {
+            let (title, y_desc, y, floor): (&str, &str, &[f64], f64) = match fig {
+                Figure::Ape => ("APE: true attitude vs target", "[deg]", &tr.ape_deg, 1e-6),
+                Figure::Rpe => ("RPE: true ‖ω‖", "[deg/s]", &rpe, 1e-7),
+                Figure::AdError => ("attitude determination error", "[deg]", &tr.ad_error_deg, 1e-7),
+                _ => ("rate estimation error", "[rad/s]", &tr.rate_error_rad_s, 1e-9),
+            };
+            let goal = limit(Kind::Goal, fig).expect("every pooled figure has a goal");
+            let mut p = Panel::new(title, "t [s]", y_desc, tx, Axis::log_fit(y.iter().chain([goal].iter()), floor));
+            p.series.push(Series { label: String::new(), points: decimate(t, y), color: COLORS[0] });
+            if let Some(r) = limit(Kind::Requirement, fig) {
+                p.hlines.push((r, format!("requirement {r}"), RED));
+            }
+            p.hlines.push((goal, format!("goal {goal}"), COLORS[2]));
+            p.vlines = window.to_vec();
+            p
+        })
+        .collect()
+}
 
-    // 3. magnetorquers
+/// The applied magnetorquer dipoles and their limit.
+fn magnetorquer_panel(tr: &Trajectory, s: &MetricSettings, tx: Axis) -> Panel {
+    let t = &tr.t_s;
     let m = &tr.m_applied_am2;
     let mut p = Panel::new(
         "magnetorquer dipoles (applied)",
@@ -332,9 +355,12 @@ pub fn mission_plots(dir: &Path, r: &RunReport) -> Result<Vec<PathBuf>, String> 
     }
     p.hlines.push((s.mtq_max_am2, format!("±{} A m²", s.mtq_max_am2), RED));
     p.hlines.push((-s.mtq_max_am2, String::new(), RED));
-    files.push(svg(&dir.join("magnetorquers.svg"), (1000, 500), 1, 1, &[p])?);
+    p
+}
 
-    // 4. wheel
+/// The wheel's momentum and applied torque.
+fn wheel_panels(tr: &Trajectory, s: &MetricSettings, tx: Axis) -> [Panel; 2] {
+    let t = &tr.t_s;
     let mut ph = Panel::new("wheel momentum h_rw", "t [s]", "h [N m s]", tx, Axis::lin_fit(tr.h_rw_nms.iter()));
     ph.series.push(Series { label: String::new(), points: decimate(t, &tr.h_rw_nms), color: COLORS[0] });
     if tr.h_rw_nms.iter().any(|h| h.abs() > 0.5 * s.rw_h_limit_nms) {
@@ -343,9 +369,12 @@ pub fn mission_plots(dir: &Path, r: &RunReport) -> Result<Vec<PathBuf>, String> 
     let tq_mnm: Vec<f64> = tr.rw_torque_applied_nm.iter().map(|x| 1e3 * x).collect();
     let mut pt = Panel::new("wheel torque (applied)", "t [s]", "τ [mN m]", tx, Axis::lin_fit(tq_mnm.iter()));
     pt.series.push(Series { label: String::new(), points: decimate(t, &tq_mnm), color: COLORS[1] });
-    files.push(svg(&dir.join("wheel.svg"), (1000, 700), 2, 1, &[ph, pt])?);
+    [ph, pt]
+}
 
-    // 5. mode timeline (as steps)
+/// The GNC's mode timeline, as steps.
+fn mode_panel(tr: &Trajectory, tx: Axis, marks: Vec<(f64, String, RGBColor)>) -> Panel {
+    let t = &tr.t_s;
     let mut steps = Vec::new();
     for (k, (&tk, &mode)) in t.iter().zip(&tr.mode).enumerate() {
         let changed = k > 0 && mode != tr.mode[k - 1];
@@ -359,8 +388,7 @@ pub fn mission_plots(dir: &Path, r: &RunReport) -> Result<Vec<PathBuf>, String> 
     let mut p = Panel::new("GNC mode (1 DETUMBLE, 2 POINTING)", "t [s]", "mode", tx, Axis::lin(0.5, 2.5));
     p.series.push(Series { label: String::new(), points: steps, color: COLORS[4] });
     p.vlines = marks;
-    files.push(svg(&dir.join("mode.svg"), (1000, 300), 1, 1, &[p])?);
-    Ok(files)
+    p
 }
 
 #[cfg(test)]
