@@ -252,7 +252,7 @@ pub const REQUIREMENTS: [Limit; 5] = [
         description: |s| {
             format!(
                 "reaction wheel never saturated: max abs(h_rw) below its limit {} N m s",
-                crate::report::num(s.rw_h_limit_nms)
+                crate::format::num(s.rw_h_limit_nms)
             )
         },
         missing: Missing::NoSamples,
@@ -325,6 +325,52 @@ pub fn limits(kind: Kind) -> &'static [Limit] {
         Kind::Requirement => &REQUIREMENTS,
         Kind::Goal => &GOALS,
     }
+}
+
+/// One requirement or goal checked against a figure.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Check {
+    pub figure: Figure,
+    pub description: String,
+    pub unit: &'static str,
+    pub bound: Bound,
+    pub limit: f64,
+    pub value: Option<f64>,
+    pub pass: bool,
+    /// Why there is no value, when there is none.
+    pub note: Option<String>,
+}
+
+/// A [`Limit`] of the figures' table checked against a run's figures.
+pub fn check(l: &Limit, f: &Figures, s: &MetricSettings) -> Check {
+    let value = l.figure.of(f);
+    let limit = l.limit(s);
+    let pass = value.is_some_and(|v| l.bound.met(v, limit));
+    let note = match value {
+        None => Some(l.missing_note(f)),
+        Some(v) if !v.is_finite() => Some(format!("value is {v}")),
+        _ => None,
+    };
+    Check {
+        figure: l.figure,
+        description: l.description(s),
+        unit: l.figure.unit(),
+        bound: l.bound,
+        limit,
+        value,
+        pass,
+        note,
+    }
+}
+
+/// The seed requirements of MISSION.md, checked.
+pub fn requirements(f: &Figures, s: &MetricSettings) -> Vec<Check> {
+    limits(Kind::Requirement).iter().map(|l| check(l, f, s)).collect()
+}
+
+/// Our goals on the default scenario (MISSION.md, last column), checked.
+pub fn goals(f: &Figures, s: &MetricSettings) -> Vec<Check> {
+    limits(Kind::Goal).iter().map(|l| check(l, f, s)).collect()
 }
 
 #[cfg(test)]

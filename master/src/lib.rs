@@ -18,6 +18,7 @@ pub mod campaign;
 pub mod cli;
 pub mod defaults;
 pub mod figures;
+pub mod format;
 pub mod metrics;
 pub mod mission;
 pub mod montecarlo;

@@ -310,8 +310,13 @@ fn run_command(a: RunArgs) -> ExitCode {
         eprint!("{}", describe(&plan));
     }
     let out = &a.out;
-    let opts = RunOptions { out_dir: Some(out.clone()), progress: !a.quiet, echo_log: !a.quiet, plots: !a.no_plots };
-    let r = match run(&plan, &opts) {
+    let opts = RunOptions { out_dir: Some(out.clone()), progress: !a.quiet, echo_log: !a.quiet };
+    let written = run(&plan, &opts).and_then(|mut r| {
+        let files = report::write_all(out, &plan, &r, !a.no_plots)?;
+        r.files.extend(files);
+        Ok(r)
+    });
+    let r = match written {
         Ok(r) => r,
         Err(e) => {
             eprintln!("adcs: {e}");

@@ -23,7 +23,6 @@
 //! Principal angle: θ of R = A₁A₂ᵀ from atan2(‖vee(R − Rᵀ)‖/2, (tr R − 1)/2), which keeps full
 //! relative precision near 0 (where arccos of the trace loses half the digits) and near π.
 
-use crate::figures::{limits, Bound, Figure, Kind, Limit};
 use adcs_core::attitude::principal_angle;
 use nalgebra::Matrix3;
 use serde::Serialize;
@@ -254,52 +253,6 @@ pub fn compute(tr: &Trajectory, s: &MetricSettings) -> Figures {
     }
 }
 
-/// One requirement or goal checked against a figure.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Check {
-    pub figure: Figure,
-    pub description: String,
-    pub unit: &'static str,
-    pub bound: Bound,
-    pub limit: f64,
-    pub value: Option<f64>,
-    pub pass: bool,
-    /// Why there is no value, when there is none.
-    pub note: Option<String>,
-}
-
-/// A [`Limit`] of the figures' table checked against a run's figures.
-pub fn check(l: &Limit, f: &Figures, s: &MetricSettings) -> Check {
-    let value = l.figure.of(f);
-    let limit = l.limit(s);
-    let pass = value.is_some_and(|v| l.bound.met(v, limit));
-    let note = match value {
-        None => Some(l.missing_note(f)),
-        Some(v) if !v.is_finite() => Some(format!("value is {v}")),
-        _ => None,
-    };
-    Check {
-        figure: l.figure,
-        description: l.description(s),
-        unit: l.figure.unit(),
-        bound: l.bound,
-        limit,
-        value,
-        pass,
-        note,
-    }
-}
-
-/// The seed requirements of MISSION.md, checked.
-pub fn requirements(f: &Figures, s: &MetricSettings) -> Vec<Check> {
-    limits(Kind::Requirement).iter().map(|l| check(l, f, s)).collect()
-}
-
-/// Our goals on the default scenario (MISSION.md, last column), checked.
-pub fn goals(f: &Figures, s: &MetricSettings) -> Vec<Check> {
-    limits(Kind::Goal).iter().map(|l| check(l, f, s)).collect()
-}
-
 /// Orbital period of a two-body orbit of semi-major axis `a_m` [s].
 pub fn orbit_period_s(a_m: f64) -> f64 {
     const MU_EARTH_M3_S2: f64 = 3.986004418e14;
@@ -309,6 +262,7 @@ pub fn orbit_period_s(a_m: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::figures::{goals, requirements, Check, Figure};
 
     /// Rotation about a unit axis by `angle` (Rodrigues), row-major.
     fn rot(axis: [f64; 3], angle: f64) -> Mat3 {

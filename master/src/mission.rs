@@ -3,7 +3,8 @@
 //! `[metrics]` table, with names), the [`Probe`] that samples them during a run, and
 //! [`run`]: one engine run, its figures, and the files of the report.
 
-use crate::metrics::{self, Check, Figures, Mat3, MetricSettings, Sample, Trajectory, IDENTITY};
+use crate::figures::{self, Check};
+use crate::metrics::{self, Figures, Mat3, MetricSettings, Sample, Trajectory, IDENTITY};
 use cosim::fmi::{Fmu, Instance};
 use cosim::fmu_log::LogLine;
 use cosim::run::{Probe, RunFailure, RunOptions as EngineOptions};
@@ -315,14 +316,13 @@ impl Probe for Sampler<'_> {
 /// How to run a mission.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
-    /// Write results.csv, metrics.json, report.md, log.txt and plots here (None: no files).
+    /// Write results.csv here (None: no file); the report's files are written by
+    /// [`crate::report::write_all`].
     pub out_dir: Option<PathBuf>,
     /// A progress bar on stderr, if stderr is a terminal.
     pub progress: bool,
     /// Print the units' messages as they come (prefixed with the instance name).
     pub echo_log: bool,
-    /// Draw the plots (needs `out_dir`).
-    pub plots: bool,
 }
 
 /// Everything a mission run produced.
@@ -355,9 +355,9 @@ impl RunReport {
     }
 }
 
-/// Runs the mission once: the engine's run with the figures' probe, then the figures, the
-/// requirements and goals, and (with `out_dir`) the files of the report. Errors of the output
-/// files are returned; a unit's failure is a report with `completed = false`, whose figures
+/// Runs the mission once: the engine's run with the figures' probe (and, with `out_dir`, its
+/// `results.csv`), then the figures, the requirements and goals. Errors of the output file
+/// are returned; a unit's failure is a report with `completed = false`, whose figures
 /// are computed from the samples it reached.
 pub fn run(plan: &MissionPlan, opts: &RunOptions) -> Result<RunReport, crate::Error> {
     if let Some(dir) = &opts.out_dir {
@@ -386,8 +386,8 @@ pub fn run(plan: &MissionPlan, opts: &RunOptions) -> Result<RunReport, crate::Er
     let (figures, requirements, goals, metrics_note) = match (&plan.metrics, &settings) {
         (Ok(_), Some(s)) => {
             let f = metrics::compute(&trajectory, s);
-            let r = metrics::requirements(&f, s);
-            let g = metrics::goals(&f, s);
+            let r = figures::requirements(&f, s);
+            let g = figures::goals(&f, s);
             (Some(f), r, g, None)
         }
         (Err(why), _) => (None, Vec::new(), Vec::new(), Some(why.clone())),
@@ -395,7 +395,7 @@ pub fn run(plan: &MissionPlan, opts: &RunOptions) -> Result<RunReport, crate::Er
             (None, Vec::new(), Vec::new(), Some("the run failed before the figures could be set up".into()))
         }
     };
-    let mut report = RunReport {
+    let report = RunReport {
         completed: record.completed,
         failure: record.failure,
         sim_time_s: record.sim_time_s,
@@ -409,9 +409,6 @@ pub fn run(plan: &MissionPlan, opts: &RunOptions) -> Result<RunReport, crate::Er
         log: record.log,
         files: record.files,
     };
-    if let Some(dir) = &opts.out_dir {
-        report.files.extend(crate::report::write_all(dir, plan, &report, opts.plots)?);
-    }
     Ok(report)
 }
 

@@ -150,7 +150,7 @@ pub fn tick(v: f64) -> String {
         return format!("{v}");
     }
     if (1e-3..1e5).contains(&a) {
-        return crate::report::num(v);
+        return crate::format::num(v);
     }
     let s = format!("{v:.3e}");
     match s.split_once('e') {

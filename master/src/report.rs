@@ -1,36 +1,16 @@
 //! The files of a run: `metrics.json`, `report.md`, `log.txt` and the plots, and the summary
 //! printed on the terminal.
 
+use crate::figures::Check;
 use crate::figures::Figure;
-use crate::metrics::{Check, Figures, MetricSettings, P_3SIGMA};
+pub use crate::format::num;
+use crate::metrics::{Figures, MetricSettings, P_3SIGMA};
 use crate::mission::{MissionPlan, RunReport};
 use cosim::system::SystemPlan;
 use cosim::system::ValueOrigin;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// A number with 4 significant digits, in plain or scientific notation as fits.
-pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let a = x.abs();
-    if (1e-3..1e5).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{x:.digits$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        format!("{x:.3e}")
-    }
-}
 
 fn with_unit(x: Option<f64>, unit: &str, orbit_s: Option<f64>) -> String {
     match x {

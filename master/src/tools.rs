@@ -25,8 +25,9 @@ pub struct BenchArgs {
     /// Folder holding the FMUs
     #[arg(long, value_name = "DIR")]
     pub fmu_dir: Option<std::path::PathBuf>,
-    /// Parameter overrides for the FMI loop only (the direct loop keeps the defaults)
-    #[arg(long = "set", value_name = "COMP.VAR=VALUE", hide = true)]
+    /// Parameter overrides, for both loops (the direct loop builds the units' parameters from
+    /// the same values)
+    #[arg(long = "set", value_name = "COMP.VAR=VALUE")]
     pub set: Vec<String>,
 }
 

@@ -30,21 +30,19 @@ mod summary;
 pub use record::{record_of, CheckRecord, RunFigures, RunRecord};
 pub use report::summary_text;
 pub use shard::{decode_samples, encode_samples, write_csv, FmuIdentity, Identity, ShardInfo, SHARD_FORMAT};
-pub use summary::{allowed_missing, summarize, CampaignCheck, FailedRun, FigureSummary, RunCounts, Summary};
+pub use summary::{allowed_missing, CampaignCheck, FailedRun, FigureSummary, RunCounts, Summary};
 
 use crate::campaign::{Campaign, CaseInputs, Nominal};
 use crate::mission::{self, MissionPlan, RunOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use shard::{write_records, SAMPLES_MAGIC};
+use report::{campaign_plots, report_md};
+use shard::{io_err, load, write_records, SAMPLES_MAGIC};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
-
-fn io_err(p: &Path, e: impl std::fmt::Display) -> crate::Error {
-    crate::Error::Io(format!("{}: {e}", p.display()))
-}
+use summary::summary_of;
 
 /// The shared plan, the nominal values, and the campaign's identity.
 pub struct Prepared {
@@ -194,6 +192,21 @@ pub fn run_campaign(p: &Prepared, opts: &McOptions, out: &Path) -> Result<ShardR
     Ok(ShardResult { info, records, summary })
 }
 
+/// Reads shard folders (one, for a one-process campaign) and writes the campaign's
+/// `summary.json`, `campaign.csv`, `runs.jsonl`, `report.md` and plots into `out`.
+pub fn summarize(dirs: &[PathBuf], out: &Path, plots: bool) -> Result<Summary, crate::Error> {
+    let l = load(dirs)?;
+    let s = summary_of(&l);
+    std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
+    let sj = out.join("summary.json");
+    std::fs::write(&sj, serde_json::to_string_pretty(&s).expect("plain values") + "\n").map_err(|e| io_err(&sj, e))?;
+    write_records(out, &l.records)?;
+    let plot_files = if plots { campaign_plots(&out.join("plots"), &s, &l)? } else { Vec::new() };
+    let md = out.join("report.md");
+    std::fs::write(&md, report_md(&s, &l, dirs, &plot_files)).map_err(|e| io_err(&md, e))?;
+    Ok(s)
+}
+
 /// Parses `k/K` of `--shard`.
 pub fn parse_shard(s: &str) -> Result<(u64, u64), String> {
     let (a, b) = s.split_once('/').ok_or_else(|| format!("--shard {s:?}: expected k/K, e.g. 0/3"))?;
@@ -295,8 +308,8 @@ mod tests {
             mtq_max_am2: 1.0,
             rw_h_limit_nms: 1.0,
         };
-        let r: Vec<Figure> = metrics::requirements(&f, &s).iter().map(|c| c.figure).collect();
-        let g: Vec<Figure> = metrics::goals(&f, &s).iter().map(|c| c.figure).collect();
+        let r: Vec<Figure> = crate::figures::requirements(&f, &s).iter().map(|c| c.figure).collect();
+        let g: Vec<Figure> = crate::figures::goals(&f, &s).iter().map(|c| c.figure).collect();
         assert_eq!(r, limits(Kind::Requirement).iter().map(|l| l.figure).collect::<Vec<_>>());
         assert_eq!(g, limits(Kind::Goal).iter().map(|l| l.figure).collect::<Vec<_>>());
         assert_eq!(

@@ -1,8 +1,8 @@
 //! The record of one run of a campaign: its figures, checks and inputs, as runs.jsonl holds it.
 
 use crate::campaign::CaseInputs;
-use crate::figures::{Bound, Figure};
-use crate::metrics::{self, Check};
+use crate::figures::{Bound, Check, Figure};
+use crate::metrics;
 use crate::mission::RunReport;
 use serde::ser::SerializeStruct;
 use serde::{Deserialize, Serialize};

@@ -1,13 +1,12 @@
 //! The campaign's plots, `report.md` and the summary printed on the terminal.
 
-use super::io_err;
 use super::record::RunRecord;
-use super::shard::Loaded;
+use super::shard::{io_err, Loaded};
 use super::summary::{allowed_missing, CampaignCheck, Summary};
 use crate::figures::{limits, Figure, Kind, Pooling};
+use crate::format::num;
 use crate::metrics::P_3SIGMA;
 use crate::plots::{self, Axis, Panel, Series, COLORS, GREY, RED};
-use crate::report::num;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

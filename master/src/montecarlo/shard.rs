@@ -1,7 +1,6 @@
 //! The files of a shard: its identity (`shard.json`), its records (`runs.jsonl`,
 //! `campaign.csv`) and its window samples (`samples.bin`, lossless), and reading them back.
 
-use super::io_err;
 use super::record::{CheckRecord, RunRecord};
 use crate::campaign::{Campaign, CaseInputs};
 use crate::figures::{limits, Figure, Kind, Pooling};
@@ -10,6 +9,11 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
+
+/// An error of a campaign file, with its path.
+pub(super) fn io_err(p: &Path, e: impl std::fmt::Display) -> crate::Error {
+    crate::Error::Io(format!("{}: {e}", p.display()))
+}
 
 /// The version of the shard files (shard.json, runs.jsonl, samples.bin).
 pub const SHARD_FORMAT: &str = "adcs-montecarlo-shard/1";

@@ -1,14 +1,11 @@
 //! The summary of a campaign (`summary.json`) from its shards' records and pooled samples.
 
-use super::io_err;
 use super::record::{CheckRecord, RunRecord};
-use super::report::{campaign_plots, report_md};
-use super::shard::{load, write_records, Identity, Loaded};
+use super::shard::{Identity, Loaded};
 use crate::figures::{limits, Figure, Kind, Pooling};
 use crate::metrics::P_3SIGMA;
 use adcs_core::stats::percentile_sorted;
 use serde::Serialize;
-use std::path::{Path, PathBuf};
 
 // ---------------------------------------------------------------------------------------
 // the summary
@@ -231,19 +228,4 @@ pub(super) fn summary_of(l: &Loaded) -> Summary {
         requirements,
         goals,
     }
-}
-
-/// Reads shard folders (one, for a one-process campaign) and writes the campaign's
-/// `summary.json`, `campaign.csv`, `runs.jsonl`, `report.md` and plots into `out`.
-pub fn summarize(dirs: &[PathBuf], out: &Path, plots: bool) -> Result<Summary, crate::Error> {
-    let l = load(dirs)?;
-    let s = summary_of(&l);
-    std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
-    let sj = out.join("summary.json");
-    std::fs::write(&sj, serde_json::to_string_pretty(&s).expect("plain values") + "\n").map_err(|e| io_err(&sj, e))?;
-    write_records(out, &l.records)?;
-    let plot_files = if plots { campaign_plots(&out.join("plots"), &s, &l)? } else { Vec::new() };
-    let md = out.join("report.md");
-    std::fs::write(&md, report_md(&s, &l, dirs, &plot_files)).map_err(|e| io_err(&md, e))?;
-    Ok(s)
 }
