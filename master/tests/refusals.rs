@@ -40,6 +40,20 @@ fn the_default_system_checks_against_the_model_descriptions() {
     assert!(out.contains("51 connections") && out.contains("mission figures: on"), "{out}");
 }
 
+/// `adcs check my_system.ssd`, a bare file name in the current folder, resolves its sources
+/// against the current folder (issue #15: it was refused with "cannot resolve : cannot make an
+/// empty path absolute", while `./my_system.ssd` worked).
+#[test]
+fn a_bare_ssd_file_name_in_the_current_folder() {
+    let d = stand_ins();
+    let ssd = default_ssd().replace("../../target/fmu/", "");
+    write(d.path(), "my_system.ssd", &ssd);
+    let o = adcs().current_dir(d.path()).args(["check", "my_system.ssd"]).output().unwrap();
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    assert!(out.contains("51 connections") && out.contains("system "), "{out}");
+}
+
 #[test]
 fn missing_fmu() {
     let d = tempfile::tempdir().unwrap();

@@ -612,6 +612,8 @@ fn parse_parameter_set(ctx: &Ctx, set: Node, comp: &str, out: &mut Vec<(String, 
 /// Resolves a `source` URI reference against a folder: a relative reference (`a/b.fmu`,
 /// `../x.fmu`, percent-encoded) or a `file:` URI.
 pub fn resolve_source(base_dir: &Path, source: &str) -> Result<PathBuf, String> {
+    // the folder of a bare file name (`my_system.ssd`) is the current folder
+    let base_dir = if base_dir.as_os_str().is_empty() { Path::new(".") } else { base_dir };
     let base_abs = std::path::absolute(base_dir).map_err(|e| format!("cannot resolve {}: {e}", base_dir.display()))?;
     let base = url::Url::from_directory_path(&base_abs)
         .map_err(|_| format!("cannot express {} as a file URI", base_abs.display()))?;
@@ -782,6 +784,12 @@ mod tests {
         );
         assert_eq!(resolve_source(Path::new("/x/y"), "file:///abs/p.fmu").unwrap(), PathBuf::from("/abs/p.fmu"));
         assert!(resolve_source(Path::new("/x"), "http://example.org/p.fmu").is_err());
+        // the folder of a bare file name, `my_system.ssd`, is "": the current folder (it was
+        // refused with "cannot resolve : cannot make an empty path absolute")
+        let cwd = std::env::current_dir().unwrap();
+        assert_eq!(resolve_source(Path::new(""), "u/p.fmu").unwrap(), cwd.join("u").join("p.fmu"));
+        let bare = Path::new("my_system.ssd").parent().unwrap();
+        assert_eq!(resolve_source(bare, "p.fmu").unwrap(), cwd.join("p.fmu"));
     }
 
     /// Each refused SSD, with the phrase its message must contain.
