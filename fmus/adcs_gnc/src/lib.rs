@@ -465,14 +465,19 @@ impl Gnc {
     fn process_mag(&mut self, t: f64, meas: &Measurements) {
         let b = meas.mag_b_t;
         let ok = meas.mag_valid && finite3(&b) && b.norm() > MAG_MIN_T;
-        self.warn(|w| &mut w.bad_mag, !ok, || {
-            format!(
-                "t = {t:.3} s: magnetometer sample refused (mag_valid = {}, |b| = {:e} T, allowed: finite and > {MAG_MIN_T:e} T); \
-                 zero dipole until a good sample",
-                meas.mag_valid,
-                b.norm()
-            )
-        });
+        self.warn(
+            |w| &mut w.bad_mag,
+            !ok,
+            || {
+                // say the real reason: the sensor's flag, or the value (issue #15)
+                let why = if !meas.mag_valid {
+                    "the sensor flags it invalid (mag_valid = false)".to_string()
+                } else {
+                    format!("|b| = {:e} T, allowed: finite and > {MAG_MIN_T:e} T", b.norm())
+                };
+                format!("t = {t:.3} s: magnetometer sample refused: {why}; zero dipole until a good sample")
+            },
+        );
         if !ok {
             self.mag_ok = false;
             self.deriv.initialised = false;

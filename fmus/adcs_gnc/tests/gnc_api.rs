@@ -117,10 +117,16 @@ fn bad_input_gives_safe_commands() {
     let o = g.step(0.2, 0.1, &m).clone();
     assert_eq!(o.m_cmd_b_am2, Vector3::zeros());
     assert!(g.take_warnings().iter().any(|e| e.contains("magnetometer sample refused")));
-    // mag_valid false: same
-    let mut m = meas(&a, 0.4);
+    // mag_valid false: same, and the message says the flag is the reason, not the value
+    // (issue #15: it printed the allowed range of |b| for a field that was in range)
+    g.step(0.3, 0.1, &meas(&a, 0.4));
+    let mut m = meas(&a, 0.5);
     m.mag_valid = false;
-    assert_eq!(g.step(0.3, 0.1, &m).m_cmd_b_am2, Vector3::zeros());
+    assert_eq!(g.step(0.4, 0.1, &m).m_cmd_b_am2, Vector3::zeros());
+    let w = g.take_warnings();
+    let refused: Vec<&String> = w.iter().filter(|e| e.contains("magnetometer sample refused")).collect();
+    assert_eq!(refused.len(), 1, "{w:?}");
+    assert!(refused[0].contains("mag_valid = false") && !refused[0].contains("allowed"), "{w:?}");
 
     // tiny steps work, invalid steps are refused without change
     let mut t = 0.4;
