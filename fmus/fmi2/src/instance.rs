@@ -494,25 +494,10 @@ impl<M: Model> Instance<M> {
 
     /// Finiteness, the declared min/max, and the model's own check of one value for variable `i`.
     fn check_range(&mut self, fn_name: &str, i: usize, x: f64) -> Result<(), Status> {
-        let v = &self.decl.vars[i];
-        let msg = if !x.is_finite() {
-            format!("{fn_name}: \"{}\" = {x} refused: the value must be a finite number", v.name)
-        } else if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-            let range = match (v.min, v.max) {
-                (Some(a), Some(b)) => format!("[{a}, {b}]"),
-                (Some(a), None) => format!(">= {a}"),
-                (None, Some(b)) => format!("<= {b}"),
-                (None, None) => unreachable!(),
-            };
-            let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
-            format!("{fn_name}: \"{}\" = {x}{unit} refused: allowed range is {range}{unit}", v.name)
-        } else {
-            match M::check_value(&self.vars, &v.name, x) {
-                Ok(()) => return Ok(()),
-                Err(e) => format!("{fn_name}: {e}"),
-            }
-        };
-        Err(self.fail(&msg))
+        match crate::model::check_scalar::<M>(&self.vars, &self.decl.vars[i], x) {
+            Ok(()) => Ok(()),
+            Err(why) => Err(self.fail(&format!("{fn_name}: {why}"))),
+        }
     }
 
     /// Before initialisation ends, any new parameter or input value makes the t = start outputs stale.

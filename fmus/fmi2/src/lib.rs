@@ -1,8 +1,10 @@
 //! The one FMI 2.0 Co-Simulation export layer shared by every ADCS unit.
 //!
-//! A unit declares its variables once with [`variables!`], implements [`Model`] (its set-up and
-//! step) and invokes [`export_fmi2!`] in its cdylib crate; everything else — the C symbols, the state machine,
-//! checked get/set, logging, FMU states, the model description and the GUID — lives here once.
+//! A unit declares its variables once with [`variables!`] and implements [`Model`] (its set-up
+//! and step) in its model crate (an rlib), and invokes [`export_fmi2!`] in its cdylib crate;
+//! everything else — the C symbols, the state machine, checked get/set, logging, FMU states, the
+//! model description and the GUID — lives here once. [`params_from_named`] builds a unit's
+//! parameters from named values without an FMU, with the setters' checks.
 
 pub mod ffi;
 mod field_paths;
@@ -19,10 +21,10 @@ pub use fmi_sys;
 pub use handles::{Bool, Handle, Int, IntVec, Real, RealMat, RealVec, StartValue, VarValue};
 pub use model::{decode, encode, InstantiateContext, Log, Model, StepStatus};
 pub use model_description::ModelInfo;
-pub use table::{check_table, choose, VarTable};
+pub use table::{check_table, choose, params_from_named, NamedValue, VarTable};
 pub use vars::{Attr, Causality, Declarations, Values};
 
-/// What a unit's glue crate uses: `use adcs_fmi2::prelude::*;`.
+/// What a unit's model crate uses: `use adcs_fmi2::prelude::*;`.
 pub mod prelude {
     pub use crate::{
         choose, decode, encode, export_fmi2, variables, Bool, InstantiateContext, Int, IntVec, Log, Model, ModelInfo,

@@ -3,7 +3,7 @@
 
 use crate::model_description::{ModelInfo, LOG_EVENTS, LOG_STATUS_WARNING};
 use crate::table::VarTable;
-use crate::vars::Values;
+use crate::vars::{ScalarVariable, Values};
 use std::path::PathBuf;
 
 /// Status a model call can report besides failure.
@@ -75,6 +75,15 @@ pub trait Model: Sized + Send + 'static {
 
     /// Restores what `save_state` wrote.
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String>;
+}
+
+/// The checks of one value being set for variable `v` (beyond its type): finiteness, the declared
+/// min/max, then the model's own [`Model::check_value`]; the reason of a refusal.
+pub(crate) fn check_scalar<M: Model>(vars: &M::Vars, v: &ScalarVariable, x: f64) -> Result<(), String> {
+    match v.refusal(x) {
+        Some(why) => Err(why),
+        None => M::check_value(vars, &v.name, x),
+    }
 }
 
 /// Serialises a model part with the layer's byte format (postcard: fixed, portable, f64 bit-exact).

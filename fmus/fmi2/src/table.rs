@@ -8,9 +8,10 @@
 //! the handles struct, the checked get/set, `read_params` and `write_outputs`.
 
 use crate::field_paths::field_paths;
-use crate::vars::{Declarations, Values};
+use crate::model::{check_scalar, Model};
+use crate::vars::{Causality, Declarations, Values, VarType};
 use serde::Serialize;
-use std::fmt::Debug;
+use std::fmt::{self, Debug};
 
 /// What [`variables!`](crate::variables) implements for a unit's handles struct.
 pub trait VarTable: Sized {
@@ -36,6 +37,85 @@ pub fn choose<T: Copy>(code: i32, options: &[(T, &str)]) -> Result<T, String> {
             None => "no value is allowed".to_string(),
         }
     })
+}
+
+/// A value given for a variable by name, in the type of the FMI setter it goes through
+/// (`fmi2SetReal`, `fmi2SetInteger`, `fmi2SetBoolean`): an importer picks the setter by the
+/// variable's declared type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NamedValue {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+impl NamedValue {
+    fn var_type(self) -> VarType {
+        match self {
+            NamedValue::Real(_) => VarType::Real,
+            NamedValue::Integer(_) => VarType::Integer,
+            NamedValue::Boolean(_) => VarType::Boolean,
+        }
+    }
+}
+
+impl fmt::Display for NamedValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NamedValue::Real(x) => write!(f, "{x}"),
+            NamedValue::Integer(x) => write!(f, "{x}"),
+            NamedValue::Boolean(x) => write!(f, "{x}"),
+        }
+    }
+}
+
+/// The parameters of unit `M` that its FMU would build from these values, without an FMU: the
+/// table's start values, then each `(name, value)` in order, as if set by name before
+/// initialisation, then the table's `read_params` (with its conversions, e.g. `field_model` to
+/// its enum). Names are scalar names (`kp[2]`, `J[1,3]`). A setting is refused, with a message
+/// naming the variable, the value and what is allowed, when the setter would refuse it (no
+/// such variable, a value of another type, not finite, outside the declared min/max, refused by
+/// [`Model::check_value`]) and when the variable is not a parameter (inputs and outputs fill no
+/// parameter).
+pub fn params_from_named<M: Model>(settings: &[(&str, NamedValue)]) -> Result<<M::Vars as VarTable>::Params, String> {
+    let unit = M::info().model_identifier;
+    let mut d = Declarations::default();
+    let vars = M::Vars::declare(&mut d);
+    let mut values = d.initial_values();
+    for &(name, value) in settings {
+        let Some(v) = d.by_name(name) else {
+            let hint = match d.vars.iter().find(|v| v.name.starts_with(&format!("{name}["))) {
+                Some(first) => format!(" (\"{name}\" is an array: give its elements, \"{}\" and on)", first.name),
+                None => " (see its modelDescription.xml for the names)".to_string(),
+            };
+            return Err(format!("\"{name}\" = {value} refused: {unit} has no variable of that name{hint}"));
+        };
+        if v.causality != Causality::Parameter {
+            return Err(format!(
+                "\"{name}\" = {value} refused: it has causality {}; only parameters can be given",
+                v.causality.name()
+            ));
+        }
+        if v.var_type != value.var_type() {
+            return Err(format!(
+                "\"{name}\" = {value} refused: the variable is {}, the value {}",
+                v.var_type.name(),
+                value.var_type().name()
+            ));
+        }
+        match value {
+            NamedValue::Real(x) => {
+                check_scalar::<M>(&vars, v, x)?;
+                values.real[v.slot] = x;
+            }
+            NamedValue::Integer(x) => {
+                check_scalar::<M>(&vars, v, x as f64)?;
+                values.integer[v.slot] = x;
+            }
+            NamedValue::Boolean(x) => values.boolean[v.slot] = x,
+        }
+    }
+    vars.read_params(&values)
 }
 
 /// For a unit's tests: the `Parameter` rows fill every field of the parameter struct once, and

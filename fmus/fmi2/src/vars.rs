@@ -100,6 +100,23 @@ impl ScalarVariable {
             Causality::Input => None,
         }
     }
+
+    /// Why value `x` is refused for this variable, if it is: not a finite number, or outside the
+    /// declared `min`/`max` (`"orbit_e" = -1 1 refused: allowed range is >= 0 1`). The message names
+    /// the variable, the value and what is allowed; the model's own check comes on top.
+    pub fn refusal(&self, x: f64) -> Option<String> {
+        if !x.is_finite() {
+            return Some(format!("\"{}\" = {x} refused: the value must be a finite number", self.name));
+        }
+        let range = match (self.min, self.max) {
+            (Some(a), Some(b)) if x < a || x > b => format!("[{a}, {b}]"),
+            (Some(a), None) if x < a => format!(">= {a}"),
+            (None, Some(b)) if x > b => format!("<= {b}"),
+            _ => return None,
+        };
+        let unit = self.unit.map(|u| format!(" {u}")).unwrap_or_default();
+        Some(format!("\"{}\" = {x}{unit} refused: allowed range is {range}{unit}", self.name))
+    }
 }
 
 /// The values of all variables of one instance, one vector per type, indexed by slot.

@@ -297,3 +297,27 @@ fn the_table_declares_in_order_and_fills_the_params() {
     values.set(v.mode, &2);
     assert_eq!(v.read_params(&values), Err("mode = 2 refused: allowed are 0 (hold) and 1 (add)".to_string()));
 }
+
+/// `params_from_named` starts from the start values, applies each value as the setter would
+/// (conversions included: `mode` 1 is `Mode::Add`) and refuses what the setter refuses, and
+/// anything that is not a parameter, with the variable, the value and what is allowed.
+#[test]
+fn named_values_fill_the_params_with_the_setters_checks() {
+    use adcs_fmi2::params_from_named;
+    use adcs_fmi2::NamedValue::{Boolean, Integer, Real};
+    assert_eq!(params_from_named::<Toy>(&[]), Ok(ToyParams::default()));
+    let p = params_from_named::<Toy>(&[("gain", Real(3.5)), ("mode", Integer(1)), ("gain", Real(4.0))]);
+    assert_eq!(p, Ok(ToyParams { gain: 4.0, panic_at: -1.0, mode: Mode::Add }));
+    let refused = |name, value| params_from_named::<Toy>(&[(name, value)]).unwrap_err();
+    assert_eq!(
+        refused("gian", Real(1.0)),
+        "\"gian\" = 1 refused: toy has no variable of that name (see its modelDescription.xml for the names)"
+    );
+    assert_eq!(refused("gain", Real(11.0)), "\"gain\" = 11 1 refused: allowed range is [0, 10] 1");
+    assert_eq!(refused("gain", Real(f64::NAN)), "\"gain\" = NaN refused: the value must be a finite number");
+    assert_eq!(refused("mode", Integer(2)), "\"mode\" = 2 refused: allowed range is [0, 1]");
+    assert_eq!(refused("gain", Integer(1)), "\"gain\" = 1 refused: the variable is Real, the value Integer");
+    assert_eq!(refused("mode", Boolean(true)), "\"mode\" = true refused: the variable is Integer, the value Boolean");
+    assert_eq!(refused("u", Real(2.0)), "\"u\" = 2 refused: it has causality input; only parameters can be given");
+    assert_eq!(refused("y", Real(2.0)), "\"y\" = 2 refused: it has causality output; only parameters can be given");
+}
