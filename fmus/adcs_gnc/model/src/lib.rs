@@ -1,0 +1,283 @@
+//! `adcs_gnc` as an FMI 2.0 Co-Simulation model: the variable table (ICD.md, section adcs_gnc)
+//! and the glue from the measurements to the flight software of the `adcs_gnc` crate.
+//! The GNC never takes true attitude or true rate.
+//! The C symbols are exported by the cdylib `adcs_gnc_fmu` (`fmus/adcs_gnc/fmu`); this rlib has
+//! none, so that other crates can link the model (e.g. fill `GncParams` from named values with
+//! `adcs_fmi2::params_from_named::<GncFmu>`).
+
+use adcs_core::field::FieldModel;
+use adcs_fmi2::prelude::*;
+use adcs_gnc::{Gnc, GncOutputs, GncParams, Measurements};
+use serde::{Deserialize, Serialize};
+
+variables! {
+    /// Handles to every variable of the unit (ICD.md, section adcs_gnc), in value-reference order.
+    pub struct Vars;
+    params p: GncParams;
+    outputs o: &GncOutputs;
+
+    // inputs
+    mag_b: RealVec<3> = "mag_b", Input(start [2.0e-5, -1.0e-5, 3.0e-5]) unit "T" display "nT",
+        "Measured magnetic field, body axes";
+    mag_valid: Bool = "mag_valid", Input(start false), "A magnetometer sample is present";
+    mag_seq: Int = "mag_seq", Input(start 0),
+        "Magnetometer sample counter from the sensors (0: not connected, new samples are told by a change of mag_b)";
+    st_n: Int = "st_n", Input(start 0) min 0 max 4, "Number of valid stars, 0..4";
+    st_s: RealMat<4, 3> = "st_s", Input(start [[0.0; 3]; 4]) unit "1",
+        "Measured star directions, body axes (row k = star k)";
+    st_v: RealMat<4, 3> = "st_v", Input(start [[0.0; 3]; 4]) unit "1",
+        "Catalogue directions of the same stars, inertial axes";
+    st_seq: Int = "st_seq", Input(start 0),
+        "Star tracker update counter from the sensors (0: not connected, new sets are told by a change of st_s)";
+    h_rw: Real = "h_rw", Input(start 0.0) unit "N.m.s", "Wheel momentum from the tachometer";
+    r_n: RealVec<3> = "r_N", Input(start [p.orbit_a_m, 0.0, 0.0]) unit "m" display "km",
+        "Known position, inertial axes (ideal orbit knowledge)";
+
+    // outputs
+    m_cmd: RealVec<3> = "m_cmd", Output(o.m_cmd_b_am2) unit "A.m2", "Commanded magnetorquer dipole, body axes";
+    rw_torque_cmd: Real = "rw_torque_cmd", Output(o.rw_torque_cmd_nm) unit "N.m" display "mN.m",
+        "Commanded torque on the wheel about +Z_B (the body feels the opposite)";
+    mode: Int = "mode", Output(o.mode as i32) min 1 max 2, "1 DETUMBLE, 2 POINTING";
+    a_bn_est: RealMat<3, 3> = "A_BN_est", Output(o.a_bn_est) unit "1", "MEKF attitude estimate";
+    omega_bn_b_est: RealVec<3> = "omega_BN_B_est", Output(o.omega_bn_b_est_rad_s) unit "rad/s" display "deg/s",
+        "MEKF rate estimate, body axes";
+    a_bn_qm: RealMat<3, 3> = "A_BN_qm", Output(o.a_bn_qm) unit "1", "q-method solution of the latest star set";
+    qm_valid: Bool = "qm_valid", Output(o.qm_valid),
+        "The latest star set gave a q-method solution (>= 2 non-parallel stars)";
+    mekf_initialised: Bool = "mekf_initialised", Output(o.mekf_initialised),
+        "The MEKF has been initialised from the q-method";
+    p_diag: RealVec<6> = "P_diag", Output(o.p_diag) unit "1",
+        "Diagonal of the MEKF covariance: attitude [rad^2] (1..3), rate [rad^2/s^2] (4..6)";
+    tau_demand_b: RealVec<3> = "tau_demand_B", Output(o.tau_demand_b_nm) unit "N.m" display "mN.m",
+        "Torque demanded of the actuators in POINTING";
+    bdot_gain_used: Real = "bdot_gain_used", Output(o.bdot_gain_nms) unit "N.m.s",
+        "B-dot gain in use (the sizing formula when bdot_gain = 0)";
+    momentum_dump: Bool = "momentum_dump", Output(o.momentum_dump),
+        "POINTING is dumping the momentum of body + wheel before the slew (see pointing_unload_h)";
+
+    // parameters
+    j: RealMat<3, 3> = "J", Parameter(p.inertia_b_kg_m2) unit "kg.m2", "Inertia known onboard, body axes";
+    a_bn_target: RealMat<3, 3> = "A_BN_target", Parameter(p.a_target_bn) unit "1", "Target attitude (inertial pointing)";
+    bdot_gain: Real = "bdot_gain", Parameter(p.bdot_gain_nms) unit "N.m.s" min 0.0,
+        "Gain k of m = -(k/|b|) d(b/|b|)/dt; 0 selects k = 4 pi/T_orb (1 + sin xi_m) J_min";
+    bdot_tau: Real = "bdot_tau", Parameter(p.bdot_tau_s) unit "s" min 0.0,
+        "Time constant of the filtered derivative s/(tau s + 1)";
+    bdot_rate_estimate: Bool = "bdot_rate_estimate", Parameter(p.bdot_rate_estimate),
+        "Once the MEKF rate has converged the B-dot takes d(b/|b|)/dt = (b/|b|) x (J omega_est)/J_min, not the filtered derivative \
+         (which also holds the field's own turn along the orbit); false = the filtered derivative throughout";
+    detumble_wheel_gain: Real = "detumble_wheel_gain", Parameter(p.detumble_wheel_gain_nms) unit "N.m.s/rad" min 0.0,
+        "Wheel-assisted detumbling: in DETUMBLE the wheel torque is k_w omega_z,est (the body feels -k_w omega_z), \
+         once the MEKF rate 3 sigma < mekf_converged_rate; 0 = wheel idle (plain B-dot)";
+    detumble_wheel_h_max: Real = "detumble_wheel_h_max", Parameter(p.detumble_wheel_h_max_nms) unit "N.m.s" min 0.0,
+        "Momentum budget of the wheel assist in DETUMBLE: it never drives |h_rw| beyond this (<= rw_h_max)";
+    detumble_assist_h: RealVec<2> = "detumble_assist_h", Parameter(p.detumble_assist_h_nms) unit "N.m.s" min 0.0,
+        "(H0, H1): the assist gets detumble_wheel_h_max * clamp((H - H0)/(H1 - H0), 0, 1) of the system momentum H at the first converged rate";
+    detumble_assist_t: RealVec<2> = "detumble_assist_t", Parameter(p.detumble_assist_t_s) unit "s" min 0.0,
+        "(t0, t1): a detumbling still going on after t0 gets at least detumble_wheel_h_max * clamp((tau - t0)/(t1 - t0), 0, 1) \
+         of its duration tau (the momentum left is parked in the wheel so that POINTING starts)";
+    kp: RealVec<3> = "kp", Parameter(p.kp) unit "N.m/rad", "PD proportional gains";
+    kd: RealVec<3> = "kd", Parameter(p.kd) unit "N.m.s/rad", "PD derivative gains";
+    pointing_rate_limit: RealVec<3> = "pointing_rate_limit", Parameter(p.pointing_rate_limit_rad_s)
+        unit "rad/s" display "deg/s", "Slew-rate limit of the PD for large errors";
+    slew_accel: RealVec<3> = "slew_accel", Parameter(p.slew_accel_rad_s2) unit "rad/s2",
+        "Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis";
+    ff_gravity_gradient: Bool = "ff_gravity_gradient", Parameter(p.ff_gravity_gradient),
+        "Feed forward the modelled gravity-gradient torque in POINTING";
+    ff_gyroscopic: Bool = "ff_gyroscopic", Parameter(p.ff_gyroscopic),
+        "Feed forward the gyroscopic torque w x (J w + h z) in POINTING";
+    handover_rate: Real = "handover_rate", Parameter(p.handover_rate_rad_s) unit "rad/s" display "deg/s" min 0.0,
+        "DETUMBLE -> POINTING threshold on the estimated rate";
+    handover_dwell: Real = "handover_dwell", Parameter(p.handover_dwell_s) unit "s" min 0.0,
+        "Time the estimated rate must stay below handover_rate";
+    pointing_exit_rate: Real = "pointing_exit_rate", Parameter(p.pointing_exit_rate_rad_s)
+        unit "rad/s" display "deg/s" min 0.0, "POINTING -> DETUMBLE fallback when the estimated rate exceeds it";
+    mtq_max: Real = "mtq_max", Parameter(p.mtq_max_am2) unit "A.m2" min 0.0, "Magnetorquer limit known onboard, per axis";
+    rw_torque_max: Real = "rw_torque_max", Parameter(p.rw_torque_max_nm) unit "N.m" display "mN.m" min 0.0,
+        "Wheel torque limit known onboard";
+    rw_h_max: Real = "rw_h_max", Parameter(p.rw_h_max_nms) unit "N.m.s" min 0.0, "Wheel momentum limit known onboard";
+    unload_gain: Real = "unload_gain", Parameter(p.unload_gain_1_s) unit "1/s" min 0.0,
+        "Magnetic unloading gain k_u of -k_u (h_rw - h_target)";
+    unload_h_target: Real = "unload_h_target", Parameter(p.unload_h_target_nms) unit "N.m.s",
+        "Wheel momentum the unloading drives to";
+    alloc_wheel_weight: Real = "alloc_wheel_weight", Parameter(p.alloc_wheel_weight) unit "1" min 0.0,
+        "Weight of the unloading wish against an exact body torque in the allocation";
+    slew_angle: Real = "slew_angle", Parameter(p.slew_angle_rad) unit "rad" display "deg" min 0.0,
+        "POINTING slews (allocation weight alloc_slew_weight) from an attitude error above this until it is below half of it";
+    alloc_slew_weight: Real = "alloc_slew_weight", Parameter(p.alloc_slew_weight) unit "1" min 0.0,
+        "Allocation weight of the unloading wish during the slew (above alloc_wheel_weight: the wheel gathers less momentum)";
+    slew_gyro_torque: Real = "slew_gyro_torque", Parameter(p.slew_gyro_torque_nm) unit "N.m" min 0.0,
+        "Gyroscopic torque |h_rw| w_xy the slew may ask of the magnetorquers: the X/Y rate command stays below this / |h_rw| (0: off)";
+    pointing_unload_h: Real = "pointing_unload_h", Parameter(p.pointing_unload_h_nms) unit "N.m.s" min 0.0,
+        "If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel \
+         (cross-product law, gain unload_gain) and slews once it is below this; >= rw_h_max disables";
+    orbit_a: Real = "orbit_a", Parameter(p.orbit_a_m) unit "m" display "km" min 0.0,
+        "Semi-major axis known onboard (B-dot sizing formula)";
+    orbit_i: Real = "orbit_i", Parameter(p.orbit_i_rad) unit "rad" display "deg",
+        "Inclination known onboard (B-dot sizing formula)";
+    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 1,
+        "Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth";
+    field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT", "Onboard dipole coefficient g10";
+    field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT", "Onboard dipole coefficient g11";
+    field_h11: Real = "field_h11", Parameter(p.field_h11_nt) unit "nT", "Onboard dipole coefficient h11";
+    st_sigma: Real = "st_sigma", Parameter(p.st_sigma_rad) unit "rad" display "arcsec" min 0.0,
+        "Per-star 1 sigma noise assumed by the q-method and the MEKF";
+    mag_sigma: Real = "mag_sigma", Parameter(p.mag_sigma_t) unit "T" display "nT" min 0.0,
+        "1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)";
+    mekf_use_mag: Bool = "mekf_use_mag", Parameter(p.mekf_use_mag), "The MEKF takes magnetometer updates";
+    mekf_q_att: Real = "mekf_q_att", Parameter(p.mekf_q_att_rad2_s) unit "1" min 0.0,
+        "MEKF attitude random-walk spectral density [rad^2/s]";
+    mekf_q_rate: Real = "mekf_q_rate", Parameter(p.mekf_q_rate_rad2_s3) unit "1" min 0.0,
+        "MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]";
+    mekf_p0_att: Real = "mekf_p0_att", Parameter(p.mekf_p0_att_rad) unit "rad" display "deg" min 0.0,
+        "MEKF initial 1 sigma attitude error per axis";
+    mekf_p0_rate: Real = "mekf_p0_rate", Parameter(p.mekf_p0_rate_rad_s) unit "rad/s" display "deg/s" min 0.0,
+        "MEKF initial 1 sigma rate error per axis";
+    mekf_gravity_gradient: Bool = "mekf_gravity_gradient", Parameter(p.mekf_gravity_gradient),
+        "Include the gravity-gradient torque in the MEKF model";
+    mekf_inertia_sigma: Real = "mekf_inertia_sigma", Parameter(p.mekf_inertia_sigma) unit "1" min 0.0 max 1.0,
+        "Relative 1 sigma of the inertia the MEKF knows: adds (sigma |omega|^2)^2 * 0.2 s to mekf_q_rate (the acceleration error of a wrong inertia)";
+    mekf_converged_att: Real = "mekf_converged_att", Parameter(p.mekf_converged_att_rad) unit "rad" display "deg" min 0.0,
+        "Handover needs the MEKF 3 sigma attitude below this";
+    mekf_converged_rate: Real = "mekf_converged_rate", Parameter(p.mekf_converged_rate_rad_s)
+        unit "rad/s" display "deg/s" min 0.0, "Handover needs the MEKF 3 sigma rate below this";
+    mekf_reinit_angle: Real = "mekf_reinit_angle", Parameter(p.mekf_reinit_angle_rad) unit "rad" display "deg" min 0.0,
+        "Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets";
+}
+
+/// `field_model`: the onboard dipole of each code.
+const FIELD_MODELS: [(FieldModel, &str); 2] =
+    [(FieldModel::Aligned, "aligned dipole"), (FieldModel::Tilted, "tilted dipole on the rotating Earth")];
+
+fn field_model(code: i32) -> Result<FieldModel, String> {
+    choose(code, &FIELD_MODELS)
+}
+
+/// Tells new samples from held ones: by the sensors' sequence counters when connected
+/// (non-zero), otherwise by a change of the measured values.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct SampleTracker {
+    mag_seq: i32,
+    st_seq: i32,
+    mag_b: [f64; 3],
+    st_s: [f64; 12],
+}
+
+impl SampleTracker {
+    fn update(&mut self, values: &Values, v: &Vars) -> (bool, bool) {
+        let mag_seq = values.get(v.mag_seq);
+        let st_seq = values.get(v.st_seq);
+        let mag_b = values.get(v.mag_b);
+        let st_s: [f64; 12] = std::array::from_fn(|k| values.real[v.st_s.0 + k]);
+        let mag_new = if mag_seq != 0 { mag_seq != self.mag_seq } else { mag_b != self.mag_b };
+        let st_new = if st_seq != 0 { st_seq != self.st_seq } else { st_s != self.st_s };
+        self.mag_seq = mag_seq;
+        self.st_seq = st_seq;
+        self.mag_b = mag_b;
+        self.st_s = st_s;
+        (mag_new, st_new)
+    }
+}
+
+/// The unit: the flight software exists once its parameters are known.
+#[derive(Serialize, Deserialize)]
+pub struct GncFmu {
+    gnc: Option<Gnc>,
+    tracker: SampleTracker,
+}
+
+fn measurements(v: &Vars, values: &Values, mag_new: bool, st_new: bool) -> Measurements {
+    let st_n: i32 = values.get(v.st_n);
+    Measurements {
+        mag_b_t: values.get(v.mag_b),
+        mag_valid: values.get(v.mag_valid),
+        mag_new,
+        st_n: st_n.clamp(0, 4) as usize,
+        st_s_b: values.get(v.st_s),
+        st_v_n: values.get(v.st_v),
+        st_new,
+        h_rw_nms: values.get(v.h_rw),
+        r_n_m: values.get(v.r_n),
+    }
+}
+
+fn forward_events(gnc: &mut Gnc, log: &mut Log) {
+    for e in gnc.take_events() {
+        log.event(e);
+    }
+    for w in gnc.take_warnings() {
+        log.warning(w);
+    }
+}
+
+impl Model for GncFmu {
+    type Vars = Vars;
+
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "adcs_gnc",
+            description: "ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with \
+                          wheel/magnetorquer allocation and magnetic unloading, mode manager",
+            version: env!("CARGO_PKG_VERSION"),
+            default_step_s: 0.1,
+            default_stop_s: 17030.0,
+        }
+    }
+
+    fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
+        Ok(GncFmu { gnc: None, tracker: SampleTracker::default() })
+    }
+
+    fn setup(&mut self, v: &Vars, values: &mut Values, t_start: f64, log: &mut Log) -> Result<(), String> {
+        let mut gnc = Gnc::new(v.read_params(values)?).map_err(|e| e.to_string())?;
+        self.tracker = SampleTracker::default();
+        let _ = self.tracker.update(values, v);
+        let meas = measurements(v, values, true, true);
+        v.write_outputs(values, gnc.initialize(t_start, &meas));
+        forward_events(&mut gnc, log);
+        self.gnc = Some(gnc);
+        Ok(())
+    }
+
+    fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), String> {
+        let (mag_new, st_new) = self.tracker.update(values, v);
+        let meas = measurements(v, values, mag_new, st_new);
+        let gnc = self.gnc.as_mut().ok_or("the GNC is not initialised")?;
+        v.write_outputs(values, gnc.step(t, h, &meas));
+        forward_events(gnc, log);
+        Ok(())
+    }
+
+    fn save_state(&self) -> Result<Vec<u8>, String> {
+        encode(self)
+    }
+
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        *self = decode(bytes)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every field of the parameters has its row; a refused `field_model` code (read_params
+    /// answers "field_model = 2 refused: " and the reason) lists the codes.
+    #[test]
+    fn the_table_fills_every_gnc_parameter() {
+        adcs_fmi2::check_table::<super::Vars>();
+        let why = "allowed are 0 (aligned dipole) and 1 (tilted dipole on the rotating Earth)";
+        assert_eq!(super::field_model(2), Err(why.to_string()));
+    }
+
+    /// Arrays are given element by element; the name of the whole array is refused with a hint.
+    #[test]
+    fn named_values_fill_the_gnc_parameters() {
+        use adcs_fmi2::NamedValue::Real;
+        let p = adcs_fmi2::params_from_named::<super::GncFmu>(&[("kp[3]", Real(0.2))]).unwrap();
+        let mut kp = super::GncParams::default().kp;
+        kp.z = 0.2;
+        assert_eq!(p.kp, kp);
+        let e = adcs_fmi2::params_from_named::<super::GncFmu>(&[("kp", Real(0.2))]);
+        let why = "\"kp\" = 0.2 refused: adcs_gnc has no variable of that name (\"kp\" is an array: give its elements, \"kp[1]\" and on)";
+        assert_eq!(e, Err(why.to_string()));
+    }
+}

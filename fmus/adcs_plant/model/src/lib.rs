@@ -1,0 +1,170 @@
+//! `adcs_plant` as an FMI 2.0 Co-Simulation model: the variable table (ICD.md, section
+//! adcs_plant) and the glue from those variables to the physics of the `adcs_plant` crate.
+//! The C symbols are exported by the cdylib `adcs_plant_fmu` (`fmus/adcs_plant/fmu`); this rlib
+//! has none, so that other crates can link the model (e.g. fill `PlantParams` from named values
+//! with `adcs_fmi2::params_from_named::<PlantFmu>`).
+
+use adcs_core::field::FieldModel;
+use adcs_fmi2::prelude::*;
+use adcs_plant::{Plant, PlantCommand, PlantOutputs, PlantParams};
+
+variables! {
+    /// Handles to every variable of the unit (ICD.md, section adcs_plant), in value-reference order.
+    pub struct Vars;
+    params p: PlantParams;
+    outputs o: &PlantOutputs;
+
+    m_cmd: RealVec<3> = "m_cmd", Input(start [0.0; 3]) unit "A.m2", "Commanded magnetorquer dipole, body axes";
+    rw_torque_cmd: Real = "rw_torque_cmd", Input(start 0.0) unit "N.m" display "mN.m",
+        "Commanded torque on the wheel about +Z_B (the body feels the opposite)";
+
+    a_bn: RealMat<3, 3> = "A_BN", Output(o.a_bn) unit "1", "Attitude DCM, v_B = A_BN v_N";
+    omega_bn_b: RealVec<3> = "omega_BN_B", Output(o.omega_bn_b_rad_s) unit "rad/s" display "deg/s",
+        "Body rate relative to N, body axes";
+    r_n: RealVec<3> = "r_N", Output(o.r_n_m) unit "m" display "km", "Position, inertial axes";
+    v_n: RealVec<3> = "v_N", Output(o.v_n_m_s) unit "m/s", "Velocity, inertial axes";
+    b_b: RealVec<3> = "b_B", Output(o.b_b_t) unit "T" display "nT", "True geomagnetic field, body axes";
+    b_n: RealVec<3> = "b_N", Output(o.b_n_t) unit "T" display "nT", "True geomagnetic field, inertial axes";
+    h_rw: Real = "h_rw", Output(o.h_rw_nms) unit "N.m.s", "Wheel angular momentum relative to the body, about +Z_B";
+    m_applied: RealVec<3> = "m_applied", Output(o.m_applied_b_am2) unit "A.m2",
+        "Magnetorquer dipole after per-axis saturation, body axes";
+    rw_torque_applied: Real = "rw_torque_applied", Output(o.rw_torque_applied_nm) unit "N.m" display "mN.m",
+        "Wheel torque after the torque, momentum and speed limits";
+    tau_gg_b: RealVec<3> = "tau_gg_B", Output(o.tau_gg_b_nm) unit "N.m", "Gravity-gradient torque, body axes";
+    tau_res_b: RealVec<3> = "tau_res_B", Output(o.tau_res_b_nm) unit "N.m", "Residual-dipole torque, body axes";
+    tau_mtq_b: RealVec<3> = "tau_mtq_B", Output(o.tau_mtq_b_nm) unit "N.m", "Magnetorquer torque, body axes";
+    h_n: RealVec<3> = "H_N", Output(o.h_total_n_nms) unit "N.m.s", "Total angular momentum (body + wheel), inertial axes";
+    e_kin: Real = "E_kin", Output(o.e_kin_j) unit "J", "Rotational kinetic energy of body and wheel";
+
+    j: RealMat<3, 3> = "J", Parameter(p.inertia_b_kg_m2) unit "kg.m2",
+        "Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality";
+    orbit_a: Real = "orbit_a", Parameter(p.orbit.a_m) unit "m" display "km" min 0.0, "Semi-major axis";
+    orbit_e: Real = "orbit_e", Parameter(p.orbit.e) unit "1" min 0.0,
+        "Eccentricity; refused if not in [0, 1) or if the perigee is below the Earth's surface";
+    orbit_i: Real = "orbit_i", Parameter(p.orbit.i_rad) unit "rad" display "deg", "Inclination";
+    orbit_raan: Real = "orbit_raan", Parameter(p.orbit.raan_rad) unit "rad" display "deg",
+        "Right ascension of the ascending node";
+    orbit_argp: Real = "orbit_argp", Parameter(p.orbit.argp_rad) unit "rad" display "deg", "Argument of perigee";
+    orbit_nu0: Real = "orbit_nu0", Parameter(p.orbit.nu0_rad) unit "rad" display "deg", "True anomaly at t = 0";
+    omega0_bn_b: RealVec<3> = "omega0_BN_B", Parameter(p.omega0_bn_b_rad_s) unit "rad/s" display "deg/s",
+        "Initial body rate, body axes";
+    a0_bn: RealMat<3, 3> = "A0_BN", Parameter(p.a0_bn) unit "1", "Initial attitude DCM; must be orthonormal with det +1";
+    h_rw0: Real = "h_rw0", Parameter(p.h_rw0_nms) unit "N.m.s", "Initial wheel momentum";
+    m_res_b: RealVec<3> = "m_res_B", Parameter(p.m_res_b_am2) unit "A.m2", "Residual spacecraft dipole, body axes";
+    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 1,
+        "0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth";
+    field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT", "Dipole Gauss coefficient g10 (IGRF-13, 2020)";
+    field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT", "Dipole Gauss coefficient g11 (IGRF-13, 2020)";
+    field_h11: Real = "field_h11", Parameter(p.field_h11_nt) unit "nT", "Dipole Gauss coefficient h11 (IGRF-13, 2020)";
+    gravity_gradient: Bool = "gravity_gradient", Parameter(p.gravity_gradient), "Gravity-gradient torque on";
+    residual_dipole: Bool = "residual_dipole", Parameter(p.residual_dipole), "Residual-dipole torque on";
+    mtq_max: Real = "mtq_max", Parameter(p.mtq_max_am2) unit "A.m2" min 0.0, "Magnetorquer saturation, per axis";
+    rw_torque_max: Real = "rw_torque_max", Parameter(p.rw_torque_max_nm) unit "N.m" display "mN.m" min 0.0,
+        "Wheel torque limit";
+    rw_h_max: Real = "rw_h_max", Parameter(p.rw_h_max_nms) unit "N.m.s" min 0.0, "Wheel momentum limit";
+    rw_speed_max: Real = "rw_speed_max", Parameter(p.rw_speed_max_rad_s) unit "rad/s" display "rpm" min 0.0,
+        "Wheel speed limit";
+    rw_inertia: Real = "rw_inertia", Parameter(p.rw_inertia_kg_m2) unit "kg.m2" min 0.0, "Wheel inertia about its axis";
+    h_max_internal: Real = "h_max_internal", Parameter(p.h_max_internal_s) unit "s" min 0.0,
+        "Largest internal integration step";
+}
+
+/// `field_model`: the dipole of each code.
+const FIELD_MODELS: [(FieldModel, &str); 2] =
+    [(FieldModel::Aligned, "aligned dipole along -Z_N"), (FieldModel::Tilted, "tilted dipole on the rotating Earth")];
+
+fn field_model(code: i32) -> Result<FieldModel, String> {
+    choose(code, &FIELD_MODELS)
+}
+
+/// A step that needs more internal steps than this is refused rather than computed for minutes.
+const MAX_SUBSTEPS_PER_STEP: f64 = 1e8;
+
+/// The unit: the physics exists once the parameters are known (after initialisation).
+pub struct PlantFmu {
+    plant: Option<Plant>,
+}
+
+impl Model for PlantFmu {
+    type Vars = Vars;
+
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "adcs_plant",
+            description: "Spacecraft ADCS plant: rigid body with one reaction wheel, DCM kinematics, Keplerian orbit, \
+                          dipole geomagnetic field, gravity gradient, residual dipole, three magnetorquers",
+            version: env!("CARGO_PKG_VERSION"),
+            default_step_s: 0.1,
+            default_stop_s: 17030.0,
+        }
+    }
+
+    fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
+        Ok(PlantFmu { plant: None })
+    }
+
+    fn setup(&mut self, v: &Vars, values: &mut Values, t_start: f64, _log: &mut Log) -> Result<(), String> {
+        let plant = Plant::new_at(v.read_params(values)?, t_start).map_err(|e| e.to_string())?;
+        v.write_outputs(values, &plant.outputs());
+        self.plant = Some(plant);
+        Ok(())
+    }
+
+    fn do_step(&mut self, v: &Vars, values: &mut Values, _t: f64, h: f64, _log: &mut Log) -> Result<(), String> {
+        let plant = self.plant.as_mut().ok_or("the plant is not initialised")?;
+        let substeps = h / plant.params().h_max_internal_s;
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(format!(
+                "communicationStepSize = {h} s refused: it needs {substeps:.3e} internal steps of h_max_internal = {} s; \
+                 at most {MAX_SUBSTEPS_PER_STEP:e} per step (use smaller steps or a larger h_max_internal)",
+                plant.params().h_max_internal_s
+            ));
+        }
+        let cmd = PlantCommand { m_cmd_b_am2: values.get(v.m_cmd), rw_torque_cmd_nm: values.get(v.rw_torque_cmd) };
+        plant.step(h, &cmd);
+        v.write_outputs(values, &plant.outputs());
+        Ok(())
+    }
+
+    fn save_state(&self) -> Result<Vec<u8>, String> {
+        encode(&self.plant)
+    }
+
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.plant = decode(bytes)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every field of the parameters has its row; a refused `field_model` code (read_params
+    /// answers "field_model = 2 refused: " and the reason) lists the codes.
+    #[test]
+    fn the_table_fills_every_plant_parameter() {
+        adcs_fmi2::check_table::<super::Vars>();
+        let why = "allowed are 0 (aligned dipole along -Z_N) and 1 (tilted dipole on the rotating Earth)";
+        assert_eq!(super::field_model(2), Err(why.to_string()));
+    }
+
+    /// Named values fill the fields of their rows, through the row's conversion.
+    #[test]
+    fn named_values_fill_the_plant_parameters() {
+        use adcs_fmi2::NamedValue::{Boolean, Integer, Real};
+        let named = [
+            ("orbit_e", Real(0.01)),
+            ("J[2,3]", Real(0.5)),
+            ("field_model", Integer(0)),
+            ("residual_dipole", Boolean(false)),
+        ];
+        let p = adcs_fmi2::params_from_named::<super::PlantFmu>(&named);
+        let mut want = super::PlantParams::default();
+        want.orbit.e = 0.01;
+        want.inertia_b_kg_m2[(1, 2)] = 0.5;
+        want.field_model = super::FieldModel::Aligned;
+        want.residual_dipole = false;
+        assert_eq!(p, Ok(want));
+        let e = adcs_fmi2::params_from_named::<super::PlantFmu>(&[("orbit_e", Real(-0.1))]);
+        assert_eq!(e, Err("\"orbit_e\" = -0.1 1 refused: allowed range is >= 0 1".to_string()));
+    }
+}
