@@ -5,22 +5,29 @@
 //! Both loops do the same work per 0.1 s step: plant step, plant outputs → sensors, sensors
 //! step, sensors and plant outputs → GNC (new samples told by the sequence counters, as the
 //! GNC's FMU glue does), GNC step, command → plant. Neither records nor samples figures.
-//! The direct loop uses the crates' default parameters (those of the FMUs and of the default
-//! system) and the catalogue shipped in the sensors FMU, so both loops compute the same
-//! trajectory: the bench checks the final states agree.
+//! The direct loop builds each unit's parameters from the values the plan sets on that unit's
+//! component (the system's, the scenario's, `--set`, the seed) through the unit's own variable
+//! table (`adcs_fmi2::params_from_named` over the model crates `adcs_<unit>_model`, with the
+//! FMU's checks and conversions), and takes the catalogue shipped in the sensors FMU, so both
+//! loops compute the same trajectory: the bench checks the final states agree.
 
+use adcs_fmi2::{params_from_named, Model, NamedValue, VarTable};
 use adcs_gnc::{Gnc, GncParams, Measurements};
+use adcs_gnc_model::GncFmu;
 use adcs_master::cli::{plan_of, SystemArgs};
 use adcs_master::mission::MetricsPlan;
 use adcs_master::tools::BenchArgs;
 use adcs_master::Error;
 use adcs_plant::{Plant, PlantCommand, PlantOutputs, PlantParams};
-use adcs_sensors::{Catalogue, MagParams, Sensors, StarTrackerParams, CATALOGUE_RESOURCE_NAME};
+use adcs_plant_model::PlantFmu;
+use adcs_sensors::{Catalogue, Sensors, CATALOGUE_RESOURCE_NAME};
+use adcs_sensors_model::{SensorParams, SensorsFmu};
 use clap::Parser;
 use cosim::fmi::Instance;
 use cosim::fmu_log::{self, LogSink};
 use cosim::scheduler::{NoObserver, Scheduler, Unit, UnitError};
-use cosim::system::{ConfigError, SystemPlan};
+use cosim::ssp::{ParamValue, ScalarType};
+use cosim::system::{ComponentPlan, ConfigError, ParamSetting, SystemPlan};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -81,18 +88,56 @@ fn measurements(s: &Sensors, o: &PlantOutputs, mag_new: bool, st_new: bool) -> M
     }
 }
 
-/// The same loop calling the crates. `tick_ns`, `stop_tick` as in the plan (equal steps).
-fn direct_loop(
+/// The component of the plan that unit `M` is: the one whose FMU has `M`'s model identifier.
+fn component<M: Model>(plan: &SystemPlan) -> Result<&ComponentPlan, Error> {
+    let id = M::info().model_identifier;
+    plan.components
+        .iter()
+        .find(|c| c.fmu.model_identifier == id)
+        .ok_or_else(|| Error::Run(format!("the system has no {id} component")))
+}
+
+/// A setting of the plan as the value of the setter the FMU loop calls for it
+/// (`cosim::fmi::Instance::set_value`: by the variable's type, an Integer given for a Real is
+/// set as a Real).
+fn named_value(p: &ParamSetting) -> Result<NamedValue, String> {
+    match (p.var.ty, &p.value) {
+        (ScalarType::Real, ParamValue::Real(x)) => Ok(NamedValue::Real(*x)),
+        (ScalarType::Real, ParamValue::Integer(x)) => Ok(NamedValue::Real(*x as f64)),
+        (ScalarType::Integer, ParamValue::Integer(x)) => i32::try_from(*x)
+            .map(NamedValue::Integer)
+            .map_err(|_| format!("`{}` = {x} does not fit a 32-bit Integer", p.var.name)),
+        (ScalarType::Boolean, ParamValue::Boolean(x)) => Ok(NamedValue::Boolean(*x)),
+        (ty, value) => Err(format!("value {value} does not fit variable `{}` of type {ty}", p.var.name)),
+    }
+}
+
+/// The parameters of unit `M` as its FMU builds them from the values the plan sets on its
+/// component, through the unit's variable table.
+fn unit_params<M: Model>(plan: &SystemPlan) -> Result<<M::Vars as VarTable>::Params, Error> {
+    let c = component::<M>(plan)?;
+    let settings =
+        c.parameters.iter().map(|p| Ok((p.var.name.as_str(), named_value(p)?))).collect::<Result<Vec<_>, String>>();
+    settings
+        .and_then(|s| params_from_named::<M>(&s))
+        .map_err(|e| Error::Config(ConfigError(format!("the direct loop's parameters of `{}`: {e}", c.name))))
+}
+
+/// What the direct loop builds the units from.
+struct DirectSetup {
+    plant: PlantParams,
+    sensors: SensorParams,
+    gnc: GncParams,
     catalogue: Arc<Catalogue>,
-    seed: u64,
-    tick_ns: u64,
-    stop_tick: u64,
-) -> Result<(f64, FinalState), String> {
+}
+
+/// The same loop calling the crates. `tick_ns`, `stop_tick` as in the plan (equal steps).
+fn direct_loop(d: &DirectSetup, tick_ns: u64, stop_tick: u64) -> Result<(f64, FinalState), String> {
     let t0 = Instant::now();
-    let mut plant = Plant::new(PlantParams::default()).map_err(|e| e.to_string())?;
-    let mut sensors =
-        Sensors::new(MagParams::default(), StarTrackerParams::default(), seed, catalogue).map_err(|e| e.to_string())?;
-    let mut gnc = Gnc::new(GncParams::default()).map_err(|e| e.to_string())?;
+    let mut plant = Plant::new(d.plant.clone()).map_err(|e| e.to_string())?;
+    let SensorParams { mag, st, seed } = d.sensors.clone();
+    let mut sensors = Sensors::new(mag, st, seed, d.catalogue.clone()).map_err(|e| e.to_string())?;
+    let mut gnc = Gnc::new(d.gnc.clone()).map_err(|e| e.to_string())?;
     let time = |m: u64| ((m as u128 * tick_ns as u128) as f64) / 1e9;
     let h = tick_ns as f64 / 1e9;
     let mut o = plant.outputs();
@@ -218,14 +263,13 @@ fn bench(a: &BenchArgs, plan: &SystemPlan, mp: Option<&MetricsPlan>) -> Result<(
             "adcs bench compares the default system at equal steps (plant, sensors, gnc)".into(),
         )));
     }
-    let sensors = plan
-        .components
-        .iter()
-        .find(|c| c.fmu.model_identifier == "adcs_sensors")
-        .ok_or_else(|| Error::Run("the system has no adcs_sensors component".into()))?;
-    let cat_path = sensors.fmu.unpacked_dir().join("resources").join(CATALOGUE_RESOURCE_NAME);
-    let catalogue = Arc::new(Catalogue::load(&cat_path).map_err(Error::Run)?);
-    let seed = plan.scenario.seed.unwrap_or(1) as u32 as u64;
+    let cat_path = component::<SensorsFmu>(plan)?.fmu.unpacked_dir().join("resources").join(CATALOGUE_RESOURCE_NAME);
+    let setup = DirectSetup {
+        plant: unit_params::<PlantFmu>(plan)?,
+        sensors: unit_params::<SensorsFmu>(plan)?,
+        gnc: unit_params::<GncFmu>(plan)?,
+        catalogue: Arc::new(Catalogue::load(&cat_path).map_err(Error::Run)?),
+    };
     let sim_s = s.time_s(s.stop_tick);
     let n = a.repeat.max(1);
     println!(
@@ -237,7 +281,7 @@ fn bench(a: &BenchArgs, plan: &SystemPlan, mp: Option<&MetricsPlan>) -> Result<(
     let mut fins = None;
     for k in 0..n {
         let (ti, tr, f1) = fmi_loop(plan, mp)?;
-        let (td, f2) = direct_loop(catalogue.clone(), seed, s.tick_ns, s.stop_tick).map_err(Error::Run)?;
+        let (td, f2) = direct_loop(&setup, s.tick_ns, s.stop_tick).map_err(Error::Run)?;
         eprintln!("  run {}: FMI {tr:.3} s (+ {ti:.3} s instantiation), direct {td:.3} s", k + 1);
         fmi.push(tr);
         inst.push(ti);

@@ -197,3 +197,21 @@ fn analyze_writes_plots_and_margins() {
         assert!(d.path().join(format!("nyquist_axis{i}.svg")).is_file());
     }
 }
+
+/// `adcs bench`: the direct loop takes the plan's parameters, `--set` included, so both loops
+/// end in the same state, with and without overrides, and the overrides change that state.
+#[test]
+fn bench_loops_agree_with_overrides() {
+    require_fmus();
+    let final_state = |set: &[&str]| {
+        let o = run(&[&["bench", "--repeat", "1", "--stop", "50"], set].concat());
+        let (out, err) = text(&o);
+        assert!(o.status.success(), "{out}\n{err}");
+        let line = out.lines().find(|l| l.contains("final state, FMI vs direct:")).unwrap_or_default().to_string();
+        assert!(line.contains(": identical ("), "{out}");
+        line
+    };
+    let defaults = final_state(&[]);
+    let changed = final_state(&["--set", "plant.orbit_e=0.01", "--set", "gnc.kp=[0.05,0.05,0.2]"]);
+    assert_ne!(defaults, changed);
+}
