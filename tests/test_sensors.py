@@ -1200,7 +1200,7 @@ def test_resource_uri_forms_that_other_importers_pass(form, tmpdir_path):
 
 
 def test_non_file_resource_location_is_refused_with_a_message(tmpdir_path):
-    """Truth: the FMU's instantiate contract (fmus/adcs_sensors/fmu: the catalogue needs a
+    """Truth: the FMU's instantiate contract (fmus/adcs_sensors/model: the catalogue needs a
     file: URI of resources/) and issue 3 ("refused with a message"). An http: URI: NULL from
     fmi2Instantiate and a logged message naming fmuResourceLocation; no crash."""
     ls = LoggedSlave(unzipped(UNIT), resource_uri="http://example.com/resources")

@@ -1,6 +1,6 @@
 //! ADCS flight software of the `adcs_gnc` unit: q-method, gyro-less MEKF, B-dot detumbling,
 //! PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, and the
-//! mode manager. Nothing here knows about FMI; the FMU glue (`fmu/`) maps variables to
+//! mode manager. Nothing here knows about FMI; the unit's model (`model/`: its variable table) maps variables to
 //! [`Measurements`], [`GncParams`] and [`GncOutputs`].
 //!
 //! Conventions (adcs_core): `A_BN` maps N to B components, dA_BN/dt = −[ω×]A_BN,

@@ -1,6 +1,6 @@
 //! Sensors of the ADCS: a three-axis magnetometer with its full error model and a star
 //! tracker in vector mode over a real bright-star catalogue (Hipparcos, V ≤ 6.5).
-//! Nothing in this crate knows about FMI; `fmus/adcs_sensors/fmu` is the glue.
+//! Nothing in this crate knows about FMI; `fmus/adcs_sensors/model` (the variable table) is the glue.
 //!
 //! - [`magnetometer`]: `b_meas = Q(sat(S_nl(S_asym(S(M_orth M_mis b_true))) + bias(t) + n(t)))`.
 //! - [`star_tracker`]: the 4 brightest catalogue stars in the FOV, 10″ noise, 5 Hz.
