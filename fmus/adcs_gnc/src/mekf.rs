@@ -222,6 +222,131 @@ fn tangent_pair(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (t1, t2)
 }
 
+/// A 6×2 matrix as rows: P Hᵀ, the gain K and (L P)_·α H_αᵀ of the 2-D vector update.
+type M62 = [[f64; 2]; 6];
+
+/// The vector measurement in the plane orthogonal to ŝ, through the orthogonal, not normalised,
+/// pair t₁ = a × ŝ, t₂ = ŝ × t₁ (a the axis least aligned with ŝ): with T = D E (E orthonormal
+/// rows, D = diag(‖t₁‖, ‖t₂‖)) the measurement T y, H' = T[ŝ×], R' = σ² D² gives K' = K₂ D⁻¹, so
+/// K'H', K'R'K'ᵀ, K' T y and the NIS are those of the orthonormal plane: no square root needed.
+struct PlaneMeasurement {
+    /// Rows of the 2-D H (attitude part; the rate part is zero): h_k = t_kᵀ[ŝ×] = (t_k × ŝ)ᵀ.
+    h: [Vector3<f64>; 2],
+    /// The innovation in the plane, (t₁·y, t₂·y).
+    y2: [f64; 2],
+    /// The diagonal of R' = σ² D².
+    rk: [f64; 2],
+    /// The innovation along ŝ, which changes neither K, nor δx, nor P (only the NIS).
+    y3: f64,
+}
+
+impl PlaneMeasurement {
+    /// For the prediction `s_hat` (≠ 0), the innovation `y` and the variance `r` = σ².
+    #[inline]
+    fn of(s_hat: &Vector3<f64>, y: &Vector3<f64>, r: f64) -> PlaneMeasurement {
+        let (t1, t2) = tangent_pair(s_hat);
+        PlaneMeasurement {
+            h: [t1.cross(s_hat), t2.cross(s_hat)],
+            y2: [t1.dot(y), t2.dot(y)],
+            rk: [r * t1.norm_squared(), r * t2.norm_squared()],
+            y3: s_hat.dot(y),
+        }
+    }
+}
+
+/// U = P Hᵀ (6×2) for P symmetric (rows) and the two attitude rows `h` of H.
+#[inline]
+fn p_ht(p: &M6, h: &[Vector3<f64>; 2]) -> M62 {
+    let mut uu = [[0.0f64; 2]; 6];
+    for (i, row) in uu.iter_mut().enumerate() {
+        for (k, hk) in h.iter().enumerate() {
+            row[k] = p[i][0] * hk.x + p[i][1] * hk.y + p[i][2] * hk.z;
+        }
+    }
+    uu
+}
+
+/// The 2×2 innovation covariance S = H P Hᵀ + R' (symmetric: its off-diagonal the mean of the
+/// two products).
+struct Innovation2 {
+    s00: f64,
+    s01: f64,
+    s11: f64,
+}
+
+impl Innovation2 {
+    /// From H's rows `h`, U = P Hᵀ and the diagonal `rk` of R'.
+    #[inline]
+    fn of(h: &[Vector3<f64>; 2], uu: &M62, rk: &[f64; 2]) -> Innovation2 {
+        let s00 = h[0].x * uu[0][0] + h[0].y * uu[1][0] + h[0].z * uu[2][0] + rk[0];
+        let s11 = h[1].x * uu[0][1] + h[1].y * uu[1][1] + h[1].z * uu[2][1] + rk[1];
+        let s01 = 0.5
+            * (h[0].x * uu[0][1]
+                + h[0].y * uu[1][1]
+                + h[0].z * uu[2][1]
+                + h[1].x * uu[0][0]
+                + h[1].y * uu[1][0]
+                + h[1].z * uu[2][0]);
+        Innovation2 { s00, s01, s11 }
+    }
+
+    /// y₂ᵀ S⁻¹ y₂, with S⁻¹ = adj S / det (`inv_det` = 1/det).
+    #[inline]
+    fn nis(&self, inv_det: f64, y2: &[f64; 2]) -> f64 {
+        let inv = [[self.s11 * inv_det, -self.s01 * inv_det], [-self.s01 * inv_det, self.s00 * inv_det]];
+        y2[0] * (inv[0][0] * y2[0] + inv[0][1] * y2[1]) + y2[1] * (inv[1][0] * y2[0] + inv[1][1] * y2[1])
+    }
+}
+
+/// K = U S⁻¹ = (U adj S) / det (6×2; the products need not wait for the division) and the
+/// correction δx = K y₂.
+#[inline]
+fn gain_and_correction(uu: &M62, s: &Innovation2, inv_det: f64, y2: &[f64; 2]) -> (M62, SMatrix<f64, 6, 1>) {
+    let mut kk = [[0.0f64; 2]; 6];
+    let mut dx = SMatrix::<f64, 6, 1>::zeros();
+    for i in 0..6 {
+        kk[i][0] = (uu[i][0] * s.s11 - uu[i][1] * s.s01) * inv_det;
+        kk[i][1] = (uu[i][1] * s.s00 - uu[i][0] * s.s01) * inv_det;
+        dx[i] = kk[i][0] * y2[0] + kk[i][1] * y2[1];
+    }
+    (kk, dx)
+}
+
+/// Joseph form P ← (I − KH) P (I − KH)ᵀ + K R Kᵀ, with KH = [K H_α, 0] (the rate part of H is
+/// zero), P symmetric (rows) and U = P Hᵀ:
+///   L P = (I − KH) P = P − K (H P) = P − K Uᵀ,
+///   (L P) Lᵀ = L P − ((L P)_·α H_αᵀ) Kᵀ = L P − W Kᵀ,  W = (L P)_·α H_αᵀ (6×2),
+///   + K R Kᵀ (R diagonal); the upper triangle, mirrored. None if an element is not finite.
+#[inline]
+fn joseph_update(p: &M6, uu: &M62, kk: &M62, h: &[Vector3<f64>; 2], rk: &[f64; 2]) -> Option<Matrix6<f64>> {
+    let mut lp = [[0.0f64; 6]; 6];
+    for i in 0..6 {
+        for j in 0..6 {
+            lp[i][j] = p[i][j] - (kk[i][0] * uu[j][0] + kk[i][1] * uu[j][1]);
+        }
+    }
+    let mut ww = [[0.0f64; 2]; 6];
+    for i in 0..6 {
+        for k in 0..2 {
+            ww[i][k] = lp[i][0] * h[k].x + lp[i][1] * h[k].y + lp[i][2] * h[k].z;
+        }
+    }
+    let mut u = [[0.0f64; 6]; 6];
+    let mut finite = true;
+    for i in 0..6 {
+        for j in i..6 {
+            let x = lp[i][j] - (ww[i][0] * kk[j][0] + ww[i][1] * kk[j][1])
+                + (rk[0] * kk[i][0] * kk[j][0] + rk[1] * kk[i][1] * kk[j][1]);
+            finite &= x.is_finite();
+            u[i][j] = x;
+        }
+    }
+    if !finite {
+        return None;
+    }
+    Some(symmetric_from_upper(&u))
+}
+
 impl Mekf {
     /// Starts the filter at `q_bn`, `omega` with P₀ = diag(σ_α² I, σ_ω² I).
     pub fn initialise(&mut self, q_bn: Quat, omega: Vector3<f64>, p0_att_rad: f64, p0_rate_rad_s: f64) {
@@ -377,84 +502,19 @@ impl Mekf {
             self.reset(&SMatrix::<f64, 6, 1>::zeros());
             return Some(y.norm_squared() / r);
         }
-        // The plane orthogonal to ŝ through the orthogonal, not normalised, pair t₁ = a × ŝ,
-        // t₂ = ŝ × t₁ (a the axis least aligned with ŝ): with T = D E (E orthonormal rows,
-        // D = diag(‖t₁‖, ‖t₂‖)) the measurement T y, H' = T[ŝ×], R' = σ² D² gives
-        // K' = K₂ D⁻¹, so K'H', K'R'K'ᵀ, K' T y and the NIS are those of the orthonormal
-        // plane: no square root needed.
-        let (t1, t2) = tangent_pair(&s_hat);
-        // rows of the 2-D H (attitude part; the rate part is zero): h_k = t_kᵀ[ŝ×] = (t_k × ŝ)ᵀ
-        let h = [t1.cross(&s_hat), t2.cross(&s_hat)];
-        let y2 = [t1.dot(&y), t2.dot(&y)];
-        let rk = [r * t1.norm_squared(), r * t2.norm_squared()];
-        let y3 = s_hat.dot(&y);
+        let m = PlaneMeasurement::of(&s_hat, &y, r);
         let p = rows_of_symmetric(&self.p);
-        // U = P Hᵀ (6×2)
-        let mut uu = [[0.0f64; 2]; 6];
-        for (i, row) in uu.iter_mut().enumerate() {
-            for (k, hk) in h.iter().enumerate() {
-                row[k] = p[i][0] * hk.x + p[i][1] * hk.y + p[i][2] * hk.z;
-            }
-        }
-        // S = H P Hᵀ + σ² I (2×2, symmetric)
-        let s00 = h[0].x * uu[0][0] + h[0].y * uu[1][0] + h[0].z * uu[2][0] + rk[0];
-        let s11 = h[1].x * uu[0][1] + h[1].y * uu[1][1] + h[1].z * uu[2][1] + rk[1];
-        let s01 = 0.5
-            * (h[0].x * uu[0][1]
-                + h[0].y * uu[1][1]
-                + h[0].z * uu[2][1]
-                + h[1].x * uu[0][0]
-                + h[1].y * uu[1][0]
-                + h[1].z * uu[2][0]);
-        let det = s00 * s11 - s01 * s01;
+        let uu = p_ht(p, &m.h);
+        let s = Innovation2::of(&m.h, &uu, &m.rk);
+        let det = s.s00 * s.s11 - s.s01 * s.s01;
         if !(det != 0.0 && det.is_finite()) {
             return None;
         }
         let inv_det = 1.0 / det;
-        let inv = [[s11 * inv_det, -s01 * inv_det], [-s01 * inv_det, s00 * inv_det]];
-        // K = U S⁻¹ = (U adj S) / det (6×2): the products need not wait for the division;
-        // δx = K y₂
-        let mut kk = [[0.0f64; 2]; 6];
-        let mut dx = SMatrix::<f64, 6, 1>::zeros();
-        for i in 0..6 {
-            kk[i][0] = (uu[i][0] * s11 - uu[i][1] * s01) * inv_det;
-            kk[i][1] = (uu[i][1] * s00 - uu[i][0] * s01) * inv_det;
-            dx[i] = kk[i][0] * y2[0] + kk[i][1] * y2[1];
-        }
-        // Joseph form P ← (I − KH) P (I − KH)ᵀ + K R Kᵀ, with KH = [K H_α, 0] (the rate part of H
-        // is zero), P symmetric and U = P Hᵀ:
-        //   L P = (I − KH) P = P − K (H P) = P − K Uᵀ,
-        //   (L P) Lᵀ = L P − ((L P)_·α H_αᵀ) Kᵀ = L P − W Kᵀ,  W = (L P)_·α H_αᵀ (6×2),
-        //   + K R Kᵀ (R diagonal); the upper triangle, mirrored.
-        let mut lp = [[0.0f64; 6]; 6];
-        for i in 0..6 {
-            for j in 0..6 {
-                lp[i][j] = p[i][j] - (kk[i][0] * uu[j][0] + kk[i][1] * uu[j][1]);
-            }
-        }
-        let mut ww = [[0.0f64; 2]; 6];
-        for i in 0..6 {
-            for k in 0..2 {
-                ww[i][k] = lp[i][0] * h[k].x + lp[i][1] * h[k].y + lp[i][2] * h[k].z;
-            }
-        }
-        let mut u = [[0.0f64; 6]; 6];
-        let mut finite = true;
-        for i in 0..6 {
-            for j in i..6 {
-                let x = lp[i][j] - (ww[i][0] * kk[j][0] + ww[i][1] * kk[j][1])
-                    + (rk[0] * kk[i][0] * kk[j][0] + rk[1] * kk[i][1] * kk[j][1]);
-                finite &= x.is_finite();
-                u[i][j] = x;
-            }
-        }
-        if !finite {
-            return None;
-        }
-        self.p = symmetric_from_upper(&u);
+        let (kk, dx) = gain_and_correction(&uu, &s, inv_det, &m.y2);
+        self.p = joseph_update(p, &uu, &kk, &m.h, &m.rk)?;
         self.reset(&dx);
-        let nis2 = y2[0] * (inv[0][0] * y2[0] + inv[0][1] * y2[1]) + y2[1] * (inv[1][0] * y2[0] + inv[1][1] * y2[1]);
-        Some(nis2 + y3 * y3 / (n2 * r))
+        Some(s.nis(inv_det, &m.y2) + m.y3 * m.y3 / (n2 * r))
     }
 
     /// Moves the error state into the reference: q ← δq(δα) ⊗ q, ω ← ω + δω.

@@ -255,7 +255,20 @@ fn positive_vec(variable: &str, v: &Vector3<f64>, unit: &str) -> Result<(), Para
 impl GncParams {
     /// Refuses what the GNC cannot fly: inertia not symmetric positive definite, a target
     /// that is not a rotation, non-positive gains, limits, noise levels, NaN anywhere.
+    /// One check per group of parameters, always in this order: the first failure is the one
+    /// reported.
     pub fn validate(&self) -> Result<(), ParamError> {
+        self.check_inertia()?;
+        self.check_target()?;
+        self.check_detumbling()?;
+        self.check_pointing()?;
+        self.check_actuators()?;
+        self.check_orbit_and_field()?;
+        self.check_estimation()
+    }
+
+    /// `J`: finite, symmetric, positive definite.
+    fn check_inertia(&self) -> Result<(), ParamError> {
         let j = &self.inertia_b_kg_m2;
         if j.iter().any(|x| !x.is_finite()) {
             return Err(err("J", format!("has a non-finite element: {j:?}; allowed: finite")));
@@ -274,6 +287,11 @@ impl GncParams {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// `A_BN_target`: a proper rotation.
+    fn check_target(&self) -> Result<(), ParamError> {
         if !is_rotation(&self.a_target_bn, 1e-6) {
             return Err(err(
                 "A_BN_target",
@@ -284,12 +302,21 @@ impl GncParams {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// The B-dot and the wheel assist of DETUMBLE.
+    fn check_detumbling(&self) -> Result<(), ParamError> {
         non_negative("bdot_gain", self.bdot_gain_nms, "N m s (0 selects the sizing formula)")?;
         positive("bdot_tau", self.bdot_tau_s, "s")?;
         non_negative("detumble_wheel_gain", self.detumble_wheel_gain_nms, "N m s/rad (0 = wheel idle in DETUMBLE)")?;
         positive("detumble_wheel_h_max", self.detumble_wheel_h_max_nms, "N m s")?;
         ramp("detumble_assist_h", self.detumble_assist_h_nms, "N m s")?;
-        ramp("detumble_assist_t", self.detumble_assist_t_s, "s")?;
+        ramp("detumble_assist_t", self.detumble_assist_t_s, "s")
+    }
+
+    /// The PD and its rate command, and the thresholds of the mode switches.
+    fn check_pointing(&self) -> Result<(), ParamError> {
         positive_vec("kp", &self.kp, "N m/rad")?;
         positive_vec("kd", &self.kd, "N m s/rad")?;
         positive_vec("pointing_rate_limit", &self.pointing_rate_limit_rad_s, "rad/s")?;
@@ -306,6 +333,11 @@ impl GncParams {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// The actuator limits, the allocation, the slew and the wheel's unloading.
+    fn check_actuators(&self) -> Result<(), ParamError> {
         positive("mtq_max", self.mtq_max_am2, "A m²")?;
         positive("rw_torque_max", self.rw_torque_max_nm, "N m")?;
         positive("rw_h_max", self.rw_h_max_nms, "N m s")?;
@@ -334,6 +366,11 @@ impl GncParams {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// The orbit of the B-dot sizing formula and the onboard dipole.
+    fn check_orbit_and_field(&self) -> Result<(), ParamError> {
         if !(self.orbit_a_m.is_finite() && self.orbit_a_m > R_EARTH_M) {
             return Err(err(
                 "orbit_a",
@@ -356,6 +393,11 @@ impl GncParams {
                 "g10 = g11 = h11 = 0 nT gives no field; allowed: at least one non-zero coefficient".into(),
             ));
         }
+        Ok(())
+    }
+
+    /// The sensor noise levels and the MEKF's tuning and thresholds.
+    fn check_estimation(&self) -> Result<(), ParamError> {
         positive("st_sigma", self.st_sigma_rad, "rad")?;
         positive("mag_sigma", self.mag_sigma_t, "T")?;
         positive("mekf_q_att", self.mekf_q_att_rad2_s, "rad²/s")?;
@@ -371,8 +413,7 @@ impl GncParams {
         positive("mekf_p0_rate", self.mekf_p0_rate_rad_s, "rad/s")?;
         positive("mekf_converged_att", self.mekf_converged_att_rad, "rad")?;
         positive("mekf_converged_rate", self.mekf_converged_rate_rad_s, "rad/s")?;
-        positive("mekf_reinit_angle", self.mekf_reinit_angle_rad, "rad")?;
-        Ok(())
+        positive("mekf_reinit_angle", self.mekf_reinit_angle_rad, "rad")
     }
 
     /// The onboard dipole model (None only for all-zero coefficients).

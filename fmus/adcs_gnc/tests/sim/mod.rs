@@ -9,7 +9,7 @@ use adcs_core::attitude::{dcm_from_rotation_vector, orthonormalise_step, orthono
 use adcs_core::constants::*;
 use adcs_core::field::{DipoleField, FieldModel};
 use adcs_core::stats::percentile;
-use adcs_gnc::{Gnc, GncParams, Measurements, Mode};
+use adcs_gnc::{Gnc, GncOutputs, GncParams, Measurements, Mode};
 use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -122,28 +122,32 @@ struct Truth {
     h: f64,
 }
 
-pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
-    let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
-    let field = DipoleField::igrf13_2020(FieldModel::Tilted);
-    let cat: Vec<(Vector3<f64>, f64)> = (0..4500)
+/// The synthetic star catalogue: 4500 random directions with magnitudes in [0, 6).
+fn catalogue(rng: &mut ChaCha8Rng) -> Vec<(Vector3<f64>, f64)> {
+    (0..4500)
         .map(|_| {
-            let v: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(&mut rng));
+            let v: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(rng));
             (v.normalize(), rng.random::<f64>() * 6.0)
         })
-        .collect();
-    let cos_half_fov = 30f64.to_radians().cos();
-    let inertia = sc.inertia;
-    let inertia_inv = inertia.try_inverse().unwrap();
-    let mag_mis = dcm_from_rotation_vector(&sc.mag_misalign);
-    let (mtq_max, rw_tmax, rw_hmax) = (params.mtq_max_am2, params.rw_torque_max_nm, params.rw_h_max_nms);
-    let target = params.a_target_bn;
-    let mut gnc = Gnc::new(params).expect("params");
-    let mut x = Truth { a: sc.a0, w: sc.omega0, h: 0.0 };
+        .collect()
+}
 
-    let sense = |x: &Truth, t: f64, st_new: bool, rng: &mut ChaCha8Rng| -> Measurements {
+/// The magnetometer and the star tracker of the truth model.
+struct Sensors<'a> {
+    sc: &'a Scenario,
+    field: DipoleField,
+    cat: Vec<(Vector3<f64>, f64)>,
+    cos_half_fov: f64,
+    mag_mis: Matrix3<f64>,
+}
+
+impl Sensors<'_> {
+    /// The measurements at `t`: a magnetometer sample and, if `st_new`, a star set.
+    fn sense(&self, x: &Truth, t: f64, st_new: bool, rng: &mut ChaCha8Rng) -> Measurements {
+        let sc = self.sc;
         let r_n = kepler_position(sc.a_m, sc.e, sc.i_rad, t);
-        let b_b = x.a * field.b_n(&r_n, t);
-        let mut b = mag_mis * b_b;
+        let b_b = x.a * self.field.b_n(&r_n, t);
+        let mut b = self.mag_mis * b_b;
         b = b.component_mul(&(Vector3::repeat(1.0) + sc.mag_scale)) + sc.mag_bias;
         b += Vector3::from_fn(|_, _| StandardNormal.sample(rng)) * sc.mag_white;
         let q = 7.324e-9;
@@ -158,87 +162,97 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
             ..Default::default()
         };
         if st_new {
-            let bore = x.a.transpose() * Vector3::z();
-            let mut best: [(f64, usize); 4] = [(f64::INFINITY, usize::MAX); 4];
-            for (k, (v, mag)) in cat.iter().enumerate() {
-                if v.dot(&bore) > cos_half_fov && *mag < best[3].0 {
-                    best[3] = (*mag, k);
-                    best.sort_by(|p, q| p.0.partial_cmp(&q.0).unwrap());
-                }
-            }
-            let mut n = 0;
-            for &(_, k) in best.iter() {
-                if k == usize::MAX {
-                    continue;
-                }
-                let v = cat[k].0;
-                let s = x.a * v;
-                let e: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(rng));
-                let perp = (e - s * s.dot(&e)) * sc.st_sigma;
-                m.st_s_b[n] = (s + perp).normalize();
-                m.st_v_n[n] = v;
-                n += 1;
-            }
-            m.st_n = n;
+            self.stars(x, rng, &mut m);
         }
         m
-    };
+    }
 
-    let mut met = Metrics {
-        detumble_time_s: f64::NAN,
-        rate_5e3_time_s: f64::NAN,
-        handover_time_s: f64::NAN,
-        rw_h_at_handover_nms: f64::NAN,
-        h_total_at_handover_nms: f64::NAN,
-        ..Default::default()
-    };
-    let mut rw_sat_count = 0usize;
-    let mut ape = vec![];
-    let mut rpe = vec![];
-    let mut ad = vec![];
-    let mut re = vec![];
-    let mut ad_det = vec![];
-    let mut sat_count = 0usize;
-    let mut steps = 0usize;
+    /// The 4 brightest stars in the field of view around +Z_B, with noise ⟂ each direction.
+    fn stars(&self, x: &Truth, rng: &mut ChaCha8Rng, m: &mut Measurements) {
+        let bore = x.a.transpose() * Vector3::z();
+        let mut best: [(f64, usize); 4] = [(f64::INFINITY, usize::MAX); 4];
+        for (k, (v, mag)) in self.cat.iter().enumerate() {
+            if v.dot(&bore) > self.cos_half_fov && *mag < best[3].0 {
+                best[3] = (*mag, k);
+                best.sort_by(|p, q| p.0.partial_cmp(&q.0).unwrap());
+            }
+        }
+        let mut n = 0;
+        for &(_, k) in best.iter() {
+            if k == usize::MAX {
+                continue;
+            }
+            let v = self.cat[k].0;
+            let s = x.a * v;
+            let e: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(rng));
+            let perp = (e - s * s.dot(&e)) * self.sc.st_sigma;
+            m.st_s_b[n] = (s + perp).normalize();
+            m.st_v_n[n] = v;
+            n += 1;
+        }
+        m.st_n = n;
+    }
 
-    let gnc_b = |x: &Truth, t: f64| (x.a * field.b_n(&kepler_position(sc.a_m, sc.e, sc.i_rad, t), t)).normalize();
-    let mut out = gnc.initialize(0.0, &sense(&x, 0.0, true, &mut rng)).clone();
-    let h = sc.h_gnc_s;
-    let n_steps = (sc.duration_s / h).round() as usize;
-    let n_sub = 2;
-    for k in 0..n_steps {
-        let t0 = k as f64 * h;
-        // actuators: per-axis dipole clamp, wheel torque clamp and momentum limit
-        let m_app = out.m_cmd_b_am2.map(|c| c.clamp(-mtq_max, mtq_max));
-        if m_app.amax() >= mtq_max * 0.999 {
-            sat_count += 1;
-        }
-        steps += 1;
-        let mut hdot = out.rw_torque_cmd_nm.clamp(-rw_tmax, rw_tmax);
-        if out.rw_torque_cmd_nm.abs() >= rw_tmax * 0.999 {
-            rw_sat_count += 1;
-        }
-        // truth integration
-        let dt = h / n_sub as f64;
-        for j in 0..n_sub {
+    /// The direction of the true field in B (for the trace).
+    fn b_hat(&self, x: &Truth, t: f64) -> Vector3<f64> {
+        let sc = self.sc;
+        (x.a * self.field.b_n(&kepler_position(sc.a_m, sc.e, sc.i_rad, t), t)).normalize()
+    }
+}
+
+/// RK4 sub-steps of the truth per GNC step.
+const TRUTH_SUBSTEPS: usize = 2;
+
+/// The rigid body with its wheel: the torques and the RK4 integration.
+struct Dynamics<'a> {
+    sc: &'a Scenario,
+    field: DipoleField,
+    inertia: Matrix3<f64>,
+    inertia_inv: Matrix3<f64>,
+    /// The wheel's momentum limit [N m s].
+    rw_hmax: f64,
+}
+
+impl Dynamics<'_> {
+    /// (Ȧ, ω̇) at attitude `a`, rate `w`, wheel momentum `hw` and time `tt` under the dipole
+    /// `m_app` and the wheel torque `hdot`.
+    fn deriv(
+        &self,
+        a: &Matrix3<f64>,
+        w: &Vector3<f64>,
+        hw: f64,
+        tt: f64,
+        m_app: &Vector3<f64>,
+        hdot: f64,
+    ) -> (Matrix3<f64>, Vector3<f64>) {
+        let (sc, inertia) = (self.sc, self.inertia);
+        let r_n = kepler_position(sc.a_m, sc.e, sc.i_rad, tt);
+        let b_b = a * self.field.b_n(&r_n, tt);
+        let r = r_n.norm();
+        let rb = a * (r_n / r);
+        let dist = if std::env::var("NO_DIST").is_ok() { 0.0 } else { 1.0 };
+        let tau = dist * 3.0 * MU_EARTH_M3_S2 / (r * r * r) * rb.cross(&(inertia * rb))
+            + dist * sc.m_res.cross(&b_b)
+            + m_app.cross(&b_b)
+            - hdot * Vector3::z();
+        let wd = self.inertia_inv * (tau - w.cross(&(inertia * w + hw * Vector3::z())));
+        (-skew(w) * a, wd)
+    }
+
+    /// Integrates `x` over [t0, t0 + h] in `TRUTH_SUBSTEPS` RK4 sub-steps. The wheel torque
+    /// `hdot` is set to 0 (for the rest of the step) once the wheel is at its momentum limit
+    /// and `hdot` pushes beyond; returns how many sub-steps that happened in.
+    fn advance(&self, x: &mut Truth, t0: f64, h: f64, m_app: &Vector3<f64>, mut hdot: f64) -> usize {
+        let rw_hmax = self.rw_hmax;
+        let mut limited = 0;
+        let dt = h / TRUTH_SUBSTEPS as f64;
+        for j in 0..TRUTH_SUBSTEPS {
             let t = t0 + j as f64 * dt;
             if (x.h >= rw_hmax && hdot > 0.0) || (x.h <= -rw_hmax && hdot < 0.0) {
                 hdot = 0.0;
-                met.rw_momentum_limited_steps += 1;
+                limited += 1;
             }
-            let deriv = |a: &Matrix3<f64>, w: &Vector3<f64>, hw: f64, tt: f64| {
-                let r_n = kepler_position(sc.a_m, sc.e, sc.i_rad, tt);
-                let b_b = a * field.b_n(&r_n, tt);
-                let r = r_n.norm();
-                let rb = a * (r_n / r);
-                let dist = if std::env::var("NO_DIST").is_ok() { 0.0 } else { 1.0 };
-                let tau = dist * 3.0 * MU_EARTH_M3_S2 / (r * r * r) * rb.cross(&(inertia * rb))
-                    + dist * sc.m_res.cross(&b_b)
-                    + m_app.cross(&b_b)
-                    - hdot * Vector3::z();
-                let wd = inertia_inv * (tau - w.cross(&(inertia * w + hw * Vector3::z())));
-                (-skew(w) * a, wd)
-            };
+            let deriv = |a: &Matrix3<f64>, w: &Vector3<f64>, hw: f64, tt: f64| self.deriv(a, w, hw, tt, m_app, hdot);
             let (k1a, k1w) = deriv(&x.a, &x.w, x.h, t);
             let (k2a, k2w) =
                 deriv(&(x.a + 0.5 * dt * k1a), &(x.w + 0.5 * dt * k1w), x.h + 0.5 * dt * hdot, t + 0.5 * dt);
@@ -252,27 +266,86 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
                 x.a = orthonormalise_step(&x.a);
             }
         }
-        let t1 = t0 + h;
-        let st_new = (k + 1) % 2 == 0;
-        let meas = sense(&x, t1, st_new, &mut rng);
-        out = gnc.step(t0, h, &meas).clone();
-        met.events.extend(gnc.take_events());
+        limited
+    }
+}
 
-        let wn = x.w.norm();
+/// The metrics as the run goes, and the samples their percentiles are taken of.
+struct Recorder<'a> {
+    sc: &'a Scenario,
+    inertia: Matrix3<f64>,
+    target: Matrix3<f64>,
+    met: Metrics,
+    rw_sat_count: usize,
+    sat_count: usize,
+    steps: usize,
+    ape: Vec<f64>,
+    rpe: Vec<f64>,
+    ad: Vec<f64>,
+    re: Vec<f64>,
+    ad_det: Vec<f64>,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(sc: &'a Scenario, inertia: Matrix3<f64>, target: Matrix3<f64>) -> Recorder<'a> {
+        Recorder {
+            sc,
+            inertia,
+            target,
+            met: Metrics {
+                detumble_time_s: f64::NAN,
+                rate_5e3_time_s: f64::NAN,
+                handover_time_s: f64::NAN,
+                rw_h_at_handover_nms: f64::NAN,
+                h_total_at_handover_nms: f64::NAN,
+                ..Default::default()
+            },
+            rw_sat_count: 0,
+            sat_count: 0,
+            steps: 0,
+            ape: vec![],
+            rpe: vec![],
+            ad: vec![],
+            re: vec![],
+            ad_det: vec![],
+        }
+    }
+
+    /// The actuators: per-axis dipole clamp and wheel torque clamp (counting the saturated
+    /// steps); returns the dipole and the wheel torque applied.
+    fn actuate(&mut self, out: &GncOutputs, mtq_max: f64, rw_tmax: f64) -> (Vector3<f64>, f64) {
+        let m_app = out.m_cmd_b_am2.map(|c| c.clamp(-mtq_max, mtq_max));
+        if m_app.amax() >= mtq_max * 0.999 {
+            self.sat_count += 1;
+        }
+        self.steps += 1;
+        let hdot = out.rw_torque_cmd_nm.clamp(-rw_tmax, rw_tmax);
+        if out.rw_torque_cmd_nm.abs() >= rw_tmax * 0.999 {
+            self.rw_sat_count += 1;
+        }
+        (m_app, hdot)
+    }
+
+    /// The first times ‖ω‖ reaches 0.05 and 5e-3 rad/s at `t1`; true when the run stops here
+    /// (`stop_at_rate`).
+    fn rates(&mut self, t1: f64, wn: f64) -> bool {
+        let (sc, met) = (self.sc, &mut self.met);
         if met.detumble_time_s.is_nan() && wn <= 0.05 {
             met.detumble_time_s = t1;
         }
         if met.rate_5e3_time_s.is_nan() && wn <= 5e-3 {
             met.rate_5e3_time_s = t1;
             if sc.stop_at_rate.is_some_and(|r| r >= 5e-3) {
-                break;
+                return true;
             }
         }
-        if let Some(r) = sc.stop_at_rate {
-            if wn <= r {
-                break;
-            }
-        }
+        sc.stop_at_rate.is_some_and(|r| wn <= r)
+    }
+
+    /// The handover, the wheel, the time to fine pointing and the estimation and pointing
+    /// errors at `t1`, after the GNC answered `out`.
+    fn after_step(&mut self, x: &Truth, out: &GncOutputs, t1: f64, wn: f64) {
+        let (sc, inertia, target, met) = (self.sc, &self.inertia, &self.target, &mut self.met);
         if met.handover_time_s.is_nan() && out.mode == Mode::Pointing {
             met.handover_time_s = t1;
             met.rw_h_at_handover_nms = x.h;
@@ -280,56 +353,112 @@ pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
         }
         met.rw_h_end_nms = x.h;
         met.rw_h_max_abs_nms = met.rw_h_max_abs_nms.max(x.h.abs());
-        if let Some(every) = sc.trace_every_s {
-            if (k + 1) % ((every / h).round() as usize) == 0 {
-                eprintln!(
-                    "t {:7.0} mode {:?} |w| {:.2e} w [{:+.1e} {:+.1e} {:+.1e}] ape {:7.3} deg |H| {:.3} h {:+.3} m [{:+5.1} {:+5.1} {:+5.1}] rw {:+.2e} tau [{:+.1e} {:+.1e} {:+.1e}] ad {:.1e}",
-                    t1, out.mode, wn, x.w.x, x.w.y, x.w.z, principal_angle(&x.a, &target).to_degrees(),
-                    (inertia * x.w + x.h * Vector3::z()).norm(), x.h,
-                    out.m_cmd_b_am2.x, out.m_cmd_b_am2.y, out.m_cmd_b_am2.z, out.rw_torque_cmd_nm,
-                    out.tau_demand_b_nm.x, out.tau_demand_b_nm.y, out.tau_demand_b_nm.z,
-                    principal_angle(&out.a_bn_est, &x.a).to_degrees()
-                );
-                let th = adcs_gnc::pointing::attitude_error(&x.a, &target);
-                eprintln!(
-                    "      theta [{:+.2e} {:+.2e} {:+.2e}] bhat_meas [{:+.2} {:+.2} {:+.2}]",
-                    th.x,
-                    th.y,
-                    th.z,
-                    gnc_b(&x, t1).x,
-                    gnc_b(&x, t1).y,
-                    gnc_b(&x, t1).z
-                );
-            }
-        }
-        if !met.handover_time_s.is_nan() && principal_angle(&x.a, &target).to_degrees() > 0.5 {
+        if !met.handover_time_s.is_nan() && principal_angle(&x.a, target).to_degrees() > 0.5 {
             met.ape_settle_s = t1 - met.handover_time_s;
         }
         if out.mekf_initialised {
             let e = principal_angle(&out.a_bn_est, &x.a).to_degrees();
             if out.mode == Mode::Detumble && t1 > 60.0 {
-                ad_det.push(e);
+                self.ad_det.push(e);
             }
             if !met.handover_time_s.is_nan() && t1 > met.handover_time_s + sc.settle_s {
-                ad.push(e);
-                re.push((out.omega_bn_b_est_rad_s - x.w).norm());
-                ape.push(principal_angle(&x.a, &target).to_degrees());
-                rpe.push(wn.to_degrees());
+                self.ad.push(e);
+                self.re.push((out.omega_bn_b_est_rad_s - x.w).norm());
+                self.ape.push(principal_angle(&x.a, target).to_degrees());
+                self.rpe.push(wn.to_degrees());
+            }
+        }
+    }
+
+    fn finish(self) -> Metrics {
+        let mut met = self.met;
+        met.pointing_samples = self.ape.len();
+        met.ape_p9973_deg = p9973(&self.ape);
+        met.rpe_p9973_deg_s = p9973(&self.rpe);
+        met.ad_error_p9973_deg = p9973(&self.ad);
+        met.rate_error_p9973_rad_s = p9973(&self.re);
+        met.ad_error_detumble_p9973_deg = p9973(&self.ad_det);
+        met.mtq_saturated_fraction = self.sat_count as f64 / self.steps.max(1) as f64;
+        met.rw_torque_saturated_fraction = self.rw_sat_count as f64 / self.steps.max(1) as f64;
+        met
+    }
+}
+
+/// The two trace lines (`trace_every_s`) at `t1`.
+fn trace(
+    sensors: &Sensors,
+    x: &Truth,
+    out: &GncOutputs,
+    t1: f64,
+    wn: f64,
+    inertia: &Matrix3<f64>,
+    target: &Matrix3<f64>,
+) {
+    eprintln!(
+        "t {:7.0} mode {:?} |w| {:.2e} w [{:+.1e} {:+.1e} {:+.1e}] ape {:7.3} deg |H| {:.3} h {:+.3} m [{:+5.1} {:+5.1} {:+5.1}] rw {:+.2e} tau [{:+.1e} {:+.1e} {:+.1e}] ad {:.1e}",
+        t1, out.mode, wn, x.w.x, x.w.y, x.w.z, principal_angle(&x.a, target).to_degrees(),
+        (inertia * x.w + x.h * Vector3::z()).norm(), x.h,
+        out.m_cmd_b_am2.x, out.m_cmd_b_am2.y, out.m_cmd_b_am2.z, out.rw_torque_cmd_nm,
+        out.tau_demand_b_nm.x, out.tau_demand_b_nm.y, out.tau_demand_b_nm.z,
+        principal_angle(&out.a_bn_est, &x.a).to_degrees()
+    );
+    let th = adcs_gnc::pointing::attitude_error(&x.a, target);
+    let b_hat = sensors.b_hat(x, t1);
+    eprintln!(
+        "      theta [{:+.2e} {:+.2e} {:+.2e}] bhat_meas [{:+.2} {:+.2} {:+.2}]",
+        th.x, th.y, th.z, b_hat.x, b_hat.y, b_hat.z
+    );
+}
+
+/// The closed loop: truth, sensors, the GNC every `h_gnc_s` (truth in `TRUTH_SUBSTEPS` RK4
+/// sub-steps), star sets every other step; the metrics of the run.
+pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
+    let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
+    let field = DipoleField::igrf13_2020(FieldModel::Tilted);
+    let sensors = Sensors {
+        sc,
+        field,
+        cat: catalogue(&mut rng),
+        cos_half_fov: 30f64.to_radians().cos(),
+        mag_mis: dcm_from_rotation_vector(&sc.mag_misalign),
+    };
+    let inertia = sc.inertia;
+    let dynamics =
+        Dynamics { sc, field, inertia, inertia_inv: inertia.try_inverse().unwrap(), rw_hmax: params.rw_h_max_nms };
+    let (mtq_max, rw_tmax) = (params.mtq_max_am2, params.rw_torque_max_nm);
+    let target = params.a_target_bn;
+    let mut gnc = Gnc::new(params).expect("params");
+    let mut x = Truth { a: sc.a0, w: sc.omega0, h: 0.0 };
+    let mut rec = Recorder::new(sc, inertia, target);
+
+    let mut out = gnc.initialize(0.0, &sensors.sense(&x, 0.0, true, &mut rng)).clone();
+    let h = sc.h_gnc_s;
+    let n_steps = (sc.duration_s / h).round() as usize;
+    for k in 0..n_steps {
+        let t0 = k as f64 * h;
+        let (m_app, hdot) = rec.actuate(&out, mtq_max, rw_tmax);
+        rec.met.rw_momentum_limited_steps += dynamics.advance(&mut x, t0, h, &m_app, hdot);
+        let t1 = t0 + h;
+        let st_new = (k + 1) % 2 == 0;
+        let meas = sensors.sense(&x, t1, st_new, &mut rng);
+        out = gnc.step(t0, h, &meas).clone();
+        rec.met.events.extend(gnc.take_events());
+
+        let wn = x.w.norm();
+        if rec.rates(t1, wn) {
+            break;
+        }
+        rec.after_step(&x, &out, t1, wn);
+        if let Some(every) = sc.trace_every_s {
+            if (k + 1) % ((every / h).round() as usize) == 0 {
+                trace(&sensors, &x, &out, t1, wn, &inertia, &target);
             }
         }
         if let Some(d) = sc.stop_after_pointing_s {
-            if !met.handover_time_s.is_nan() && t1 > met.handover_time_s + d {
+            if !rec.met.handover_time_s.is_nan() && t1 > rec.met.handover_time_s + d {
                 break;
             }
         }
     }
-    met.pointing_samples = ape.len();
-    met.ape_p9973_deg = p9973(&ape);
-    met.rpe_p9973_deg_s = p9973(&rpe);
-    met.ad_error_p9973_deg = p9973(&ad);
-    met.rate_error_p9973_rad_s = p9973(&re);
-    met.ad_error_detumble_p9973_deg = p9973(&ad_det);
-    met.mtq_saturated_fraction = sat_count as f64 / steps.max(1) as f64;
-    met.rw_torque_saturated_fraction = rw_sat_count as f64 / steps.max(1) as f64;
-    met
+    rec.finish()
 }
