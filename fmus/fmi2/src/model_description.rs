@@ -115,24 +115,46 @@ fn attr_start(v: &ScalarVariable) -> Option<String> {
     })
 }
 
+/// The XML writer of the model description (in memory).
+type Xml = Writer<Vec<u8>>;
+
+fn put(w: &mut Xml, e: Event) {
+    w.write_event(e).expect("writing XML to memory cannot fail")
+}
+
 /// The complete `modelDescription.xml`.
 pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    let io = |r: std::io::Result<()>| r.expect("writing XML to memory cannot fail");
-    io(w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))));
+    put(&mut w, Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    put(&mut w, Event::Start(root_element(info, &guid(info, decl))));
+    put(&mut w, Event::Empty(co_simulation(info)));
+    write_unit_definitions(&mut w, decl);
+    write_log_categories(&mut w);
+    put(&mut w, Event::Empty(default_experiment(info)));
+    write_model_variables(&mut w, decl);
+    write_model_structure(&mut w, decl);
+    put(&mut w, Event::End(BytesEnd::new("fmiModelDescription")));
+    let mut s = String::from_utf8(w.into_inner()).expect("XML is UTF-8");
+    s.push('\n');
+    s
+}
 
-    let guid = guid(info, decl);
+/// `<fmiModelDescription>` with its attributes.
+fn root_element(info: &ModelInfo, guid: &str) -> BytesStart<'static> {
     let mut root = BytesStart::new("fmiModelDescription");
     root.push_attribute(("fmiVersion", "2.0"));
     root.push_attribute(("modelName", info.model_identifier));
-    root.push_attribute(("guid", guid.as_str()));
+    root.push_attribute(("guid", guid));
     root.push_attribute(("description", info.description));
     root.push_attribute(("version", info.version));
     root.push_attribute(("generationTool", concat!("adcs_fmi2 ", env!("CARGO_PKG_VERSION"))));
     root.push_attribute(("variableNamingConvention", "structured"));
     root.push_attribute(("numberOfEventIndicators", "0"));
-    io(w.write_event(Event::Start(root)));
+    root
+}
 
+/// `<CoSimulation>`: the capabilities of every unit.
+fn co_simulation(info: &ModelInfo) -> BytesStart<'static> {
     let mut cs = BytesStart::new("CoSimulation");
     for (k, v) in [
         ("modelIdentifier", info.model_identifier),
@@ -149,9 +171,11 @@ pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
     ] {
         cs.push_attribute((k, v));
     }
-    io(w.write_event(Event::Empty(cs)));
+    cs
+}
 
-    // Units actually used, in table order.
+/// `<UnitDefinitions>`: the units actually used, in table order.
+fn write_unit_definitions(w: &mut Xml, decl: &Declarations) {
     let used: BTreeSet<&str> = decl.vars.iter().filter_map(|v| v.unit).collect();
     // a unit without a definition would be dropped here and refused by importers (fmpy:
     // "The unit ... is not defined"): refuse it already (the packager reports the panic)
@@ -160,11 +184,11 @@ pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
             assert!(known_unit(u), "variable {}: unit \"{u}\" has no definition in UNITS", v.name);
         }
     }
-    io(w.write_event(Event::Start(BytesStart::new("UnitDefinitions"))));
+    put(w, Event::Start(BytesStart::new("UnitDefinitions")));
     for u in UNITS.iter().filter(|u| used.contains(u.name)) {
         let mut unit = BytesStart::new("Unit");
         unit.push_attribute(("name", u.name));
-        io(w.write_event(Event::Start(unit)));
+        put(w, Event::Start(unit));
         let mut base = BytesStart::new("BaseUnit");
         for (k, e) in u.base {
             base.push_attribute((*k, e.to_string().as_str()));
@@ -172,35 +196,45 @@ pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
         if u.factor != 1.0 {
             base.push_attribute(("factor", fmt_real(u.factor).as_str()));
         }
-        io(w.write_event(Event::Empty(base)));
+        put(w, Event::Empty(base));
         for (name, factor) in u.display {
             let mut d = BytesStart::new("DisplayUnit");
             d.push_attribute(("name", *name));
             d.push_attribute(("factor", fmt_real(*factor).as_str()));
-            io(w.write_event(Event::Empty(d)));
+            put(w, Event::Empty(d));
         }
-        io(w.write_event(Event::End(BytesEnd::new("Unit"))));
+        put(w, Event::End(BytesEnd::new("Unit")));
     }
-    io(w.write_event(Event::End(BytesEnd::new("UnitDefinitions"))));
+    put(w, Event::End(BytesEnd::new("UnitDefinitions")));
+}
 
-    io(w.write_event(Event::Start(BytesStart::new("LogCategories"))));
+/// `<LogCategories>`: [`LOG_CATEGORIES`] in their order.
+fn write_log_categories(w: &mut Xml) {
+    put(w, Event::Start(BytesStart::new("LogCategories")));
     for (name, desc) in LOG_CATEGORIES {
         let mut c = BytesStart::new("Category");
         c.push_attribute(("name", name));
         c.push_attribute(("description", desc));
-        io(w.write_event(Event::Empty(c)));
+        put(w, Event::Empty(c));
     }
-    io(w.write_event(Event::End(BytesEnd::new("LogCategories"))));
+    put(w, Event::End(BytesEnd::new("LogCategories")));
+}
 
+/// `<DefaultExperiment>`: from 0 to the unit's default stop time, its default step.
+fn default_experiment(info: &ModelInfo) -> BytesStart<'static> {
     let mut de = BytesStart::new("DefaultExperiment");
     de.push_attribute(("startTime", "0"));
     de.push_attribute(("stopTime", fmt_real(info.default_stop_s).as_str()));
     de.push_attribute(("stepSize", fmt_real(info.default_step_s).as_str()));
-    io(w.write_event(Event::Empty(de)));
+    de
+}
 
-    io(w.write_event(Event::Start(BytesStart::new("ModelVariables"))));
+/// `<ModelVariables>`: one `<ScalarVariable>` per variable of the table, in its order, each
+/// after a comment with its index.
+fn write_model_variables(w: &mut Xml, decl: &Declarations) {
+    put(w, Event::Start(BytesStart::new("ModelVariables")));
     for (k, v) in decl.vars.iter().enumerate() {
-        io(w.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(" index {} ", k + 1)))));
+        put(w, Event::Comment(quick_xml::events::BytesText::new(&format!(" index {} ", k + 1))));
         let mut sv = BytesStart::new("ScalarVariable");
         sv.push_attribute(("name", v.name.as_str()));
         sv.push_attribute(("valueReference", v.value_reference.to_string().as_str()));
@@ -210,56 +244,61 @@ pub fn generate(info: &ModelInfo, decl: &Declarations) -> String {
         if let Some(initial) = v.initial() {
             sv.push_attribute(("initial", initial));
         }
-        io(w.write_event(Event::Start(sv)));
-        let mut t = BytesStart::new(v.var_type.name());
-        if let Some(s) = attr_start(v) {
-            t.push_attribute(("start", s.as_str()));
-        }
-        if v.var_type == VarType::Real {
-            if let Some(u) = v.unit {
-                t.push_attribute(("unit", u));
-            }
-            if let Some(d) = v.display_unit {
-                t.push_attribute(("displayUnit", d));
-            }
-        }
-        if let Some(m) = v.min {
-            let s = if v.var_type == VarType::Integer { (m as i64).to_string() } else { fmt_real(m) };
-            t.push_attribute(("min", s.as_str()));
-        }
-        if let Some(m) = v.max {
-            let s = if v.var_type == VarType::Integer { (m as i64).to_string() } else { fmt_real(m) };
-            t.push_attribute(("max", s.as_str()));
-        }
-        io(w.write_event(Event::Empty(t)));
-        io(w.write_event(Event::End(BytesEnd::new("ScalarVariable"))));
+        put(w, Event::Start(sv));
+        put(w, Event::Empty(type_element(v)));
+        put(w, Event::End(BytesEnd::new("ScalarVariable")));
     }
-    io(w.write_event(Event::End(BytesEnd::new("ModelVariables"))));
+    put(w, Event::End(BytesEnd::new("ModelVariables")));
+}
 
-    // Outputs are computed in fmi2DoStep from the state; none depends directly on an input.
-    io(w.write_event(Event::Start(BytesStart::new("ModelStructure"))));
+/// The type element of a `<ScalarVariable>` (`<Real>`, `<Integer>`, `<Boolean>`): start, unit,
+/// display unit, min and max where given.
+fn type_element(v: &ScalarVariable) -> BytesStart<'static> {
+    let mut t = BytesStart::new(v.var_type.name());
+    if let Some(s) = attr_start(v) {
+        t.push_attribute(("start", s.as_str()));
+    }
+    if v.var_type == VarType::Real {
+        if let Some(u) = v.unit {
+            t.push_attribute(("unit", u));
+        }
+        if let Some(d) = v.display_unit {
+            t.push_attribute(("displayUnit", d));
+        }
+    }
+    if let Some(m) = v.min {
+        let s = if v.var_type == VarType::Integer { (m as i64).to_string() } else { fmt_real(m) };
+        t.push_attribute(("min", s.as_str()));
+    }
+    if let Some(m) = v.max {
+        let s = if v.var_type == VarType::Integer { (m as i64).to_string() } else { fmt_real(m) };
+        t.push_attribute(("max", s.as_str()));
+    }
+    t
+}
+
+/// `<ModelStructure>`: every output, as output and initial unknown. Outputs are computed in
+/// fmi2DoStep from the state; none depends directly on an input.
+fn write_model_structure(w: &mut Xml, decl: &Declarations) {
+    put(w, Event::Start(BytesStart::new("ModelStructure")));
     let outputs: Vec<usize> =
         decl.vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(k, _)| k + 1).collect();
-    io(w.write_event(Event::Start(BytesStart::new("Outputs"))));
+    put(w, Event::Start(BytesStart::new("Outputs")));
     for &i in &outputs {
         let mut u = BytesStart::new("Unknown");
         u.push_attribute(("index", i.to_string().as_str()));
         u.push_attribute(("dependencies", ""));
-        io(w.write_event(Event::Empty(u)));
+        put(w, Event::Empty(u));
     }
-    io(w.write_event(Event::End(BytesEnd::new("Outputs"))));
-    io(w.write_event(Event::Start(BytesStart::new("InitialUnknowns"))));
+    put(w, Event::End(BytesEnd::new("Outputs")));
+    put(w, Event::Start(BytesStart::new("InitialUnknowns")));
     for &i in &outputs {
         let mut u = BytesStart::new("Unknown");
         u.push_attribute(("index", i.to_string().as_str()));
-        io(w.write_event(Event::Empty(u)));
+        put(w, Event::Empty(u));
     }
-    io(w.write_event(Event::End(BytesEnd::new("InitialUnknowns"))));
-    io(w.write_event(Event::End(BytesEnd::new("ModelStructure"))));
-    io(w.write_event(Event::End(BytesEnd::new("fmiModelDescription"))));
-    let mut s = String::from_utf8(w.into_inner()).expect("XML is UTF-8");
-    s.push('\n');
-    s
+    put(w, Event::End(BytesEnd::new("InitialUnknowns")));
+    put(w, Event::End(BytesEnd::new("ModelStructure")));
 }
 
 #[cfg(test)]

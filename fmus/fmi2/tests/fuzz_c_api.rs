@@ -255,8 +255,11 @@ fn unit(id: &str) -> &'static UnitLib {
 thread_local! {
     /// (function, state before, status) -> count, printed with ADCS_FUZZ_STATS=1.
     static STATS: RefCell<std::collections::BTreeMap<(String, String, String), usize>> = RefCell::new(Default::default());
-    static RECORDS: RefCell<Vec<(log::Level, String, String)>> = const { RefCell::new(Vec::new()) };
+    static RECORDS: RefCell<Vec<LogRecord>> = const { RefCell::new(Vec::new()) };
 }
+
+/// A line the FMU logged: (level, instance name, message).
+type LogRecord = (log::Level, String, String);
 
 struct Capture;
 impl log::Log for Capture {
@@ -275,8 +278,18 @@ fn init_logger() {
     log::set_max_level(log::LevelFilter::Trace);
 }
 
-fn take_records() -> Vec<(log::Level, String, String)> {
+fn take_records() -> Vec<LogRecord> {
     RECORDS.with(|v| std::mem::take(&mut *v.borrow_mut()))
+}
+
+/// Counts a call in `STATS`: its function (the name in `what`), the state before, the status.
+fn count_call(what: &str, s0: S, st: u32) {
+    let f = what.split(['(', ' ']).next().unwrap_or("").to_string();
+    STATS.with(|m| {
+        *m.borrow_mut()
+            .entry((f, format!("{s0:?}"), STATUS_NAMES.get(st as usize).unwrap_or(&"?").to_string()))
+            .or_default() += 1
+    });
 }
 
 /// Non-null function pointers the FMU must never call (it would crash).
@@ -777,6 +790,9 @@ fn instantiate_op() -> impl Strategy<Value = Op> {
     )
 }
 
+/// One random call: mostly `Op::Legal`, otherwise any of the other operations.
+/// Long on purpose: the weights of all the operations form one table, so that they can be
+/// read and tuned against each other (the strategies only it uses are defined first).
 fn op() -> BoxedStrategy<Op> {
     let vt = prop_oneof![Just(VT::Real), Just(VT::Integer), Just(VT::Boolean)];
     let cat = prop_oneof![
@@ -1112,12 +1128,7 @@ impl Harness {
             if_legal
         };
         self.trace.push(format!("{what} [{:?}] -> {}", p.s0, STATUS_NAMES.get(st as usize).unwrap_or(&"not a status")));
-        let f = what.split(['(', ' ']).next().unwrap_or("").to_string();
-        STATS.with(|m| {
-            *m.borrow_mut()
-                .entry((f, format!("{:?}", p.s0), STATUS_NAMES.get(st as usize).unwrap_or(&"?").to_string()))
-                .or_default() += 1
-        });
+        count_call(what, p.s0, st);
         if st > FATAL {
             return self.fail(format!("{what} answered {st}, which is no FMI 2.0 status of a synchronous call"));
         }
@@ -1130,34 +1141,7 @@ impl Harness {
                 names(allowed)
             ));
         }
-        let inst = self.insts[i].as_ref().unwrap();
-        // Logging: every refusal and warning reaches the logger while its category is on.
-        if !inst.logger {
-            if !records.is_empty() {
-                return self.fail(format!("{what}: logged {records:?} although the instance has no logger"));
-            }
-        } else {
-            let need = match st {
-                ERROR if inst.log_on[2] => Some(log::Level::Error),
-                FATAL if inst.log_on[3] => Some(log::Level::Error),
-                WARNING if inst.log_on[1] => Some(log::Level::Warn),
-                _ => None,
-            };
-            if let Some(level) = need {
-                if !records.iter().any(|r| r.0 == level) {
-                    return self.fail(format!(
-                        "{what} answered {} but logged no {level} line: {records:?}",
-                        STATUS_NAMES[st as usize]
-                    ));
-                }
-            }
-            if let Some(name) = &inst.name {
-                if let Some(r) = records.iter().find(|r| &r.1 != name) {
-                    return self
-                        .fail(format!("{what}: log line under instance name {:?}, expected {name:?}: {r:?}", r.1));
-                }
-            }
-        }
+        self.check_log(i, what, st, &records)?;
         let inst = self.insts[i].as_mut().unwrap();
         if !p.legal {
             if inst.state != S::Fatal {
@@ -1176,6 +1160,39 @@ impl Harness {
             }
             _ => Ok(true),
         }
+    }
+
+    /// Logging of a call on the instance in slot `i` that answered `st` (a status): every
+    /// refusal and warning reaches the logger while its category is on, under the instance's
+    /// name; nothing is logged without a logger.
+    fn check_log(&self, i: usize, what: &str, st: u32, records: &[LogRecord]) -> Result<(), TestCaseError> {
+        let inst = self.insts[i].as_ref().unwrap();
+        if !inst.logger {
+            if !records.is_empty() {
+                return self.fail(format!("{what}: logged {records:?} although the instance has no logger"));
+            }
+            return Ok(());
+        }
+        let need = match st {
+            ERROR if inst.log_on[2] => Some(log::Level::Error),
+            FATAL if inst.log_on[3] => Some(log::Level::Error),
+            WARNING if inst.log_on[1] => Some(log::Level::Warn),
+            _ => None,
+        };
+        if let Some(level) = need {
+            if !records.iter().any(|r| r.0 == level) {
+                return self.fail(format!(
+                    "{what} answered {} but logged no {level} line: {records:?}",
+                    STATUS_NAMES[st as usize]
+                ));
+            }
+        }
+        if let Some(name) = &inst.name {
+            if let Some(r) = records.iter().find(|r| &r.1 != name) {
+                return self.fail(format!("{what}: log line under instance name {:?}, expected {name:?}: {r:?}", r.1));
+            }
+        }
+        Ok(())
     }
 
     fn inst(&mut self, p: &Pre) -> &mut Inst {
@@ -1269,6 +1286,10 @@ impl Harness {
         r
     }
 
+    /// Makes the call `op` stands for and checks the answer against the model.
+    /// Long on purpose: one `match` arm per operation of `Op`, each with its call, the status the
+    /// model expects and the model's update side by side; arms split into functions would read
+    /// no easier and lose that one-to-one view of `Op`.
     fn exec(&mut self, op: &Op) -> Result<(), TestCaseError> {
         let u = self.u;
         let api = &u.api;
@@ -1990,6 +2011,8 @@ impl Harness {
     }
 
     /// The concrete call of `Op::Legal`.
+    /// Long on purpose: the menus of sensible calls of all the states in one `match`, so that
+    /// the walk's weights (an entry listed twice is drawn twice as often) read together.
     fn legal_op(&self, slot: usize, pick: Index, arg: Index, x: f64) -> Op {
         let t = Tgt::Slot(slot);
         let Some(inst) = &self.insts[slot] else {
