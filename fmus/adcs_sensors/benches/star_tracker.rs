@@ -27,9 +27,29 @@ fn attitudes(n: usize) -> Vec<Matrix3<f64>> {
         .collect()
 }
 
+/// 1024 attitudes along a slew about a fixed axis, `step_deg` apart.
+fn slew(step_deg: f64) -> Vec<Matrix3<f64>> {
+    (0..1024)
+        .map(|k| {
+            adcs_core::attitude::dcm_from_rotation_vector(
+                &(Vector3::new(0.6, -0.5, 0.62).normalize() * (step_deg * k as f64).to_radians()),
+            )
+        })
+        .collect()
+}
+
 fn bench(c: &mut Criterion) {
     let cat = Arc::new(Catalogue::from_embedded_source().unwrap());
     let atts = attitudes(1024);
+    star_tracker_update(c, &cat, &atts);
+    brightest4_in_30deg_cone(c, &cat, &atts);
+    magnetometer_sample(c);
+    sensors_advance(c, &cat);
+}
+
+/// One star-tracker update at random attitudes, indexed and brute force, and indexed while
+/// tracking.
+fn star_tracker_update(c: &mut Criterion, cat: &Catalogue, atts: &[Matrix3<f64>]) {
     let mut group = c.benchmark_group("star_tracker_update");
     for (name, sel) in [("indexed", Selection::Indexed), ("brute_force", Selection::BruteForce)] {
         let mut st = StarTracker::new(StarTrackerParams::default(), 7).unwrap();
@@ -37,31 +57,28 @@ fn bench(c: &mut Criterion) {
         group.bench_function(name, |b| {
             b.iter(|| {
                 k = (k + 1) & 1023;
-                st.measure(black_box(&atts[k]), &cat, sel);
+                st.measure(black_box(&atts[k]), cat, sel);
                 black_box(st.output().n)
             })
         });
     }
     // Tracking: consecutive updates at neighbouring attitudes (a 1°/s slew sampled at
     // 5 Hz), as in a simulation, where the index cells stay in cache.
-    let slew: Vec<Matrix3<f64>> = (0..1024)
-        .map(|k| {
-            adcs_core::attitude::dcm_from_rotation_vector(
-                &(Vector3::new(0.6, -0.5, 0.62).normalize() * (0.2 * k as f64).to_radians()),
-            )
-        })
-        .collect();
+    let slew = slew(0.2);
     let mut st = StarTracker::new(StarTrackerParams::default(), 7).unwrap();
     let mut k = 0usize;
     group.bench_function("indexed_tracking", |b| {
         b.iter(|| {
             k = (k + 1) & 1023;
-            st.measure(black_box(&slew[k]), &cat, Selection::Indexed);
+            st.measure(black_box(&slew[k]), cat, Selection::Indexed);
             black_box(st.output().n)
         })
     });
     group.finish();
+}
 
+/// The bare "4 brightest in a 30° cone" query, indexed and brute force.
+fn brightest4_in_30deg_cone(c: &mut Criterion, cat: &Catalogue, atts: &[Matrix3<f64>]) {
     let mut group = c.benchmark_group("brightest4_in_30deg_cone");
     let bores: Vec<Vector3<f64>> = atts.iter().map(|a| a.row(2).transpose()).collect();
     let r = 30f64.to_radians();
@@ -81,9 +98,11 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
+}
 
-    // One magnetometer sample with the default error sources (13 Gauss–Markov processes
-    // per axis for the pink noise).
+/// One magnetometer sample with the default error sources (13 Gauss–Markov processes per axis
+/// for the pink noise).
+fn magnetometer_sample(c: &mut Criterion) {
     let mut mag = adcs_sensors::Magnetometer::new(MagParams::default(), 3).unwrap();
     let b_mag = Vector3::new(2e-5, -1.5e-5, 3e-5);
     let mut j = 0u64;
@@ -94,16 +113,12 @@ fn bench(c: &mut Criterion) {
             black_box(mag.output().seq)
         })
     });
+}
 
-    // One 0.1 s communication step with the default sensors: 1 magnetometer sample and,
-    // every other step, 1 star-tracker update, along the 1°/s slew.
-    let slew: Vec<Matrix3<f64>> = (0..1024)
-        .map(|k| {
-            adcs_core::attitude::dcm_from_rotation_vector(
-                &(Vector3::new(0.6, -0.5, 0.62).normalize() * (0.1 * k as f64).to_radians()),
-            )
-        })
-        .collect();
+/// One 0.1 s communication step with the default sensors: 1 magnetometer sample and, every
+/// other step, 1 star-tracker update, along a 1°/s slew.
+fn sensors_advance(c: &mut Criterion, cat: &Arc<Catalogue>) {
+    let slew = slew(0.1);
     let mut s = Sensors::new(MagParams::default(), StarTrackerParams::default(), 3, cat.clone()).unwrap();
     let b_b = Vector3::new(2e-5, -1.5e-5, 3e-5);
     s.initial_sample(&slew[0], &b_b);
