@@ -193,47 +193,43 @@ impl Unit for NullUnit {
         Ok(())
     }
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), UnitError> {
-        for (o, &v) in out.iter_mut().zip(vrs) {
-            *o = self.reals[v as usize % self.reals.len()];
-        }
-        Ok(())
+        held_get(&self.reals, vrs, out)
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), UnitError> {
-        let n = self.reals.len();
-        for (x, &v) in values.iter().zip(vrs) {
-            self.reals[v as usize % n] = *x;
-        }
-        Ok(())
+        held_set(&mut self.reals, vrs, values)
     }
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), UnitError> {
-        for (o, &v) in out.iter_mut().zip(vrs) {
-            *o = self.ints[v as usize % self.ints.len()];
-        }
-        Ok(())
+        held_get(&self.ints, vrs, out)
     }
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), UnitError> {
-        let n = self.ints.len();
-        for (x, &v) in values.iter().zip(vrs) {
-            self.ints[v as usize % n] = *x;
-        }
-        Ok(())
+        held_set(&mut self.ints, vrs, values)
     }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), UnitError> {
-        for (o, &v) in out.iter_mut().zip(vrs) {
-            *o = self.bools[v as usize % self.bools.len()];
-        }
-        Ok(())
+        held_get(&self.bools, vrs, out)
     }
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), UnitError> {
-        let n = self.bools.len();
-        for (x, &v) in values.iter().zip(vrs) {
-            self.bools[v as usize % n] = *x;
-        }
-        Ok(())
+        held_set(&mut self.bools, vrs, values)
     }
     fn terminate(&mut self) -> Result<(), UnitError> {
         Ok(())
     }
+}
+
+/// The held values of the value references `vrs` (modulo the store's size).
+fn held_get<T: Copy>(store: &[T], vrs: &[u32], out: &mut [T]) -> Result<(), UnitError> {
+    for (o, &v) in out.iter_mut().zip(vrs) {
+        *o = store[v as usize % store.len()];
+    }
+    Ok(())
+}
+
+/// Holds `values` at the value references `vrs` (modulo the store's size).
+fn held_set<T: Copy>(store: &mut [T], vrs: &[u32], values: &[T]) -> Result<(), UnitError> {
+    let n = store.len();
+    for (x, &v) in values.iter().zip(vrs) {
+        store[v as usize % n] = *x;
+    }
+    Ok(())
 }
 
 /// The scheduler alone over no-op units with the plan's links [s].
