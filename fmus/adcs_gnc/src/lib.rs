@@ -47,6 +47,20 @@ pub const DUMP_MAX_ORBITS: f64 = 2.0;
 pub const SLEW_EXIT_FRACTION: f64 = 0.5;
 /// Star vectors whose norm differs from 1 by more than this are refused.
 pub const UNIT_TOL: f64 = 1e-3;
+/// A field stronger than this is refused [T]: a thousand times the strongest LEO field (the
+/// Earth's surface field is below 7e-5 T).
+pub const MAG_MAX_T: f64 = 1e-3;
+/// A tachometer reading |h_rw| above this multiple of `rw_h_max` is refused (the wheel cannot
+/// hold more than its limit; the margin is for a plant wheel a little larger than the one
+/// known onboard and for tachometer error).
+pub const H_RW_MAX_FACTOR: f64 = 2.0;
+/// Every star of this many star sets in a row rejected by the innovation gate: the filter,
+/// not the stars, is wrong, and it is re-initialised from the q-method (as for
+/// `mekf_reinit_angle`).
+pub const GATE_REINIT_SETS: u32 = 3;
+/// After a failed health check the MEKF restarts from the latest q-method solution if it is
+/// at most this old [s] (2.5 star periods); otherwise it waits for the next one.
+pub const QM_MAX_AGE_S: f64 = 0.5;
 
 /// The inputs of one GNC call (ICD `adcs_gnc` inputs, plus the "new sample" flags the glue
 /// derives from the sensor timing).
@@ -126,6 +140,9 @@ struct Warnings {
     bad_h_rw: bool,
     bad_r_n: bool,
     bad_step: bool,
+    star_gated: bool,
+    mag_gated: bool,
+    bad_command: bool,
 }
 
 /// The GNC: state of every module, serialisable as a whole (FMI get/set/serialise state).
@@ -153,6 +170,14 @@ pub struct Gnc {
     mag_t_last_s: f64,
     mag_ok: bool,
     qm_disagree_count: u32,
+    /// Star sets in a row whose every star the innovation gate rejected.
+    gated_sets: u32,
+    /// Time and attitude of the latest q-method solution (a restart point for the MEKF).
+    qm_last: Option<(f64, Quat)>,
+    /// In `initialize`: an absent measurement (no stars yet, `mag_valid` false) is an event,
+    /// not a warning.
+    #[serde(skip)]
+    starting: bool,
     /// The dump, the slew, the wheel assist's budgets and what the wheel keeps.
     momentum: MomentumManager,
     outputs: GncOutputs,
@@ -218,6 +243,9 @@ impl Gnc {
             mag_t_last_s: f64::NEG_INFINITY,
             mag_ok: false,
             qm_disagree_count: 0,
+            gated_sets: 0,
+            qm_last: None,
+            starting: false,
             momentum: MomentumManager::default(),
             outputs,
             events: Vec::new(),
@@ -249,7 +277,9 @@ impl Gnc {
         let mut m = *meas;
         m.mag_new = true;
         m.st_new = true;
+        self.starting = true;
         self.process(t_start_s, 0.0, &m);
+        self.starting = false;
         &self.outputs
     }
 
@@ -279,6 +309,7 @@ impl Gnc {
                 r_n_m: r,
             };
             self.mekf.propagate(&inp, h_s, self.params.mekf_q_att_rad2_s, self.params.mekf_q_rate_rad2_s3);
+            self.check_mekf(t_from_s + h_s, "after the propagation");
         }
         let t = t_from_s + h_s;
         self.t_s = t;
@@ -306,14 +337,60 @@ impl Gnc {
     }
 
     fn warn(&mut self, flag: fn(&mut Warnings) -> &mut bool, bad: bool, msg: impl FnOnce() -> String) {
+        self.report(flag, bad, false, msg);
+    }
+
+    /// Logs `msg` once when `bad` begins (a warning, or an event if `as_event`: what is normal,
+    /// such as no star yet at the start); `flag` remembers the occurrence until `bad` ends.
+    fn report(
+        &mut self,
+        flag: fn(&mut Warnings) -> &mut bool,
+        bad: bool,
+        as_event: bool,
+        msg: impl FnOnce() -> String,
+    ) {
         let f = flag(&mut self.warnings);
         if bad && !*f {
             *f = true;
             let m = msg();
-            self.warning_events.push(m);
+            if as_event {
+                self.events.push(m);
+            } else {
+                self.warning_events.push(m);
+            }
         } else if !bad {
             *f = false;
         }
+    }
+
+    /// The MEKF's health check ([`Mekf::health`]) at time t: a filter that fails it restarts
+    /// from the latest q-method solution if it is at most `QM_MAX_AGE_S` old, otherwise it
+    /// stops (`mekf_initialised` false, outputs identity / zero) until the next solution.
+    /// Either way an event says why. Read-only when the filter is healthy.
+    fn check_mekf(&mut self, t: f64, when: &str) -> bool {
+        if !self.mekf.initialised {
+            return true;
+        }
+        let Err(why) = self.mekf.health() else {
+            return true;
+        };
+        match self.qm_last {
+            Some((t_qm, q)) if t - t_qm <= QM_MAX_AGE_S => {
+                self.init_mekf(q);
+                self.events.push(format!(
+                    "t = {t:.3} s: MEKF re-initialised from the q-method of t = {t_qm:.3} s: {why} {when}"
+                ));
+            }
+            _ => {
+                self.mekf.initialised = false;
+                self.events.push(format!(
+                    "t = {t:.3} s: MEKF stopped: {why} {when}; it restarts from the next q-method solution"
+                ));
+            }
+        }
+        self.qm_disagree_count = 0;
+        self.gated_sets = 0;
+        false
     }
 
     /// Takes the measurements at time t (h after the previous ones), runs the mode logic and
@@ -328,19 +405,50 @@ impl Gnc {
         }
         self.update_mode(t, h);
         self.command(t);
+        self.guard_command(t);
         self.fill_outputs();
     }
 
-    /// The wheel tachometer (the last finite value is kept) and the known position.
+    /// The last line of defence: a command that is not finite (no input the checks let through
+    /// should make one) is replaced by the safe command (zero dipole, zero wheel torque), with a
+    /// warning, so that neither the outputs nor the MEKF's torque model see it.
+    fn guard_command(&mut self, t: f64) {
+        let ok = finite3(&self.m_cmd_b_am2)
+            && self.rw_torque_cmd_nm.is_finite()
+            && finite3(&self.outputs.tau_demand_b_nm)
+            && finite3(&self.b_n_hold_t);
+        self.warn(
+            |w| &mut w.bad_command,
+            !ok,
+            || format!("t = {t:.3} s: the command is not finite; zero dipole and wheel torque instead"),
+        );
+        if !ok {
+            self.m_cmd_b_am2 = Vector3::zeros();
+            self.rw_torque_cmd_nm = 0.0;
+            self.outputs.tau_demand_b_nm = Vector3::zeros();
+            self.b_n_hold_t = Vector3::zeros();
+        }
+    }
+
+    /// The wheel tachometer (a reading that is not finite or beyond `H_RW_MAX_FACTOR`
+    /// `rw_h_max` is refused: the last good value is kept) and the known position.
     fn take_wheel_and_position(&mut self, t: f64, meas: &Measurements) {
-        let h_ok = meas.h_rw_nms.is_finite();
+        let h_limit = H_RW_MAX_FACTOR * self.params.rw_h_max_nms;
+        let h_ok = meas.h_rw_nms.abs() <= h_limit;
         if h_ok {
             self.h_rw_nms = meas.h_rw_nms;
         }
+        let h_kept = self.h_rw_nms;
         self.warn(
             |w| &mut w.bad_h_rw,
             !h_ok,
-            || format!("t = {t:.3} s: h_rw = {} N m s is not finite; last value kept", meas.h_rw_nms),
+            || {
+                format!(
+                    "t = {t:.3} s: h_rw = {:e} N m s refused (allowed: finite, |h_rw| <= {H_RW_MAX_FACTOR} rw_h_max = {h_limit:e} N m s); \
+                     last good value {:e} N m s kept",
+                    meas.h_rw_nms, h_kept
+                )
+            },
         );
         let r_ok = finite3(&meas.r_n_m) && meas.r_n_m.norm() > 1e6;
         if r_ok {
@@ -413,9 +521,13 @@ impl Gnc {
                 )
             },
         );
-        self.warn(
+        // no star (or one) given is normal at the start: an event then, a warning later or when
+        // the vectors given were bad
+        let as_event = self.starting && bad == 0;
+        self.report(
             |w| &mut w.few_stars,
             n < 2,
+            as_event,
             || {
                 format!(
                     "t = {t:.3} s: {n} valid star(s) (st_n = {}); the q-method needs 2 non-parallel: qm_valid = false",
@@ -428,6 +540,7 @@ impl Gnc {
         self.outputs.qm_valid = sol.is_some();
         if let Some(sol) = sol {
             self.outputs.a_bn_qm = sol.a_bn;
+            self.qm_last = Some((t, sol.q_bn));
             if !self.mekf.initialised {
                 self.init_mekf(sol.q_bn);
                 self.events.push(format!("t = {t:.3} s: MEKF initialised from the q-method ({n} stars), rate 0"));
@@ -452,9 +565,56 @@ impl Gnc {
             }
         }
         if self.mekf.initialised {
-            for k in 0..n {
-                self.mekf.update_vector(&s[k], &v[k], self.params.st_sigma_rad);
+            self.update_stars(t, &s[..n], &v[..n], sol.map(|sol| sol.q_bn));
+        }
+    }
+
+    /// The MEKF updates of the star set `s`, `v` (body, catalogue) at time t, each behind the
+    /// innovation gate and followed by the health check; every star of `GATE_REINIT_SETS` sets
+    /// in a row with a q-method solution `qm` rejected re-initialises the filter from it. A set
+    /// of which the gate took at least two stars and rejected some has an outlier: it does not
+    /// count towards the `mekf_reinit_angle` rule (the q-method has no outlier rejection).
+    fn update_stars(&mut self, t: f64, s: &[Vector3<f64>], v: &[Vector3<f64>], qm: Option<Quat>) {
+        let (mut rejected, mut worst) = (0, 0.0f64);
+        for (sk, vk) in s.iter().zip(v) {
+            if let mekf::VectorUpdate::Rejected(nis) =
+                self.mekf.update_vector_gated(sk, vk, self.params.st_sigma_rad, mekf::NIS_GATE)
+            {
+                rejected += 1;
+                worst = worst.max(nis);
             }
+            if !self.check_mekf(t, "after a star update") {
+                return;
+            }
+        }
+        self.warn(
+            |w| &mut w.star_gated,
+            rejected > 0,
+            || {
+                format!(
+                    "t = {t:.3} s: {rejected} of {} star(s) rejected by the MEKF's innovation gate (NIS {worst:.3e} > {:e}); \
+                     not used",
+                    s.len(),
+                    mekf::NIS_GATE
+                )
+            },
+        );
+        if rejected > 0 && s.len() - rejected >= 2 {
+            self.qm_disagree_count = 0;
+        }
+        let Some(q) = qm.filter(|_| rejected == s.len()) else {
+            self.gated_sets = 0;
+            return;
+        };
+        self.gated_sets += 1;
+        if self.gated_sets >= GATE_REINIT_SETS {
+            self.init_mekf(q);
+            self.gated_sets = 0;
+            self.qm_disagree_count = 0;
+            self.events.push(format!(
+                "t = {t:.3} s: MEKF re-initialised from the q-method: every star of {GATE_REINIT_SETS} sets in a row \
+                 rejected by the innovation gate"
+            ));
         }
     }
 
@@ -464,16 +624,19 @@ impl Gnc {
 
     fn process_mag(&mut self, t: f64, meas: &Measurements) {
         let b = meas.mag_b_t;
-        let ok = meas.mag_valid && finite3(&b) && b.norm() > MAG_MIN_T;
-        self.warn(
+        let ok = meas.mag_valid && finite3(&b) && b.norm() > MAG_MIN_T && b.norm() < MAG_MAX_T;
+        // no sample yet (the flag) is normal at the start: an event then
+        let as_event = self.starting && !meas.mag_valid;
+        self.report(
             |w| &mut w.bad_mag,
             !ok,
+            as_event,
             || {
                 // say the real reason: the sensor's flag, or the value (issue #15)
                 let why = if !meas.mag_valid {
                     "the sensor flags it invalid (mag_valid = false)".to_string()
                 } else {
-                    format!("|b| = {:e} T, allowed: finite and > {MAG_MIN_T:e} T", b.norm())
+                    format!("|b| = {:e} T, allowed: finite, > {MAG_MIN_T:e} T and < {MAG_MAX_T:e} T", b.norm())
                 };
                 format!("t = {t:.3} s: magnetometer sample refused: {why}; zero dipole until a good sample")
             },
@@ -496,7 +659,21 @@ impl Gnc {
         if self.mekf.initialised && self.params.mekf_use_mag && self.r_n_valid {
             let b_n = self.field.b_n(&self.r_n_m, t);
             let sigma_dir = self.params.mag_sigma_t / b.norm();
-            self.mekf.update_vector(&b_hat, &b_n.normalize(), sigma_dir);
+            let u = self.mekf.update_vector_gated(&b_hat, &b_n.normalize(), sigma_dir, mekf::NIS_GATE);
+            let nis = if let mekf::VectorUpdate::Rejected(nis) = u { Some(nis) } else { None };
+            self.warn(
+                |w| &mut w.mag_gated,
+                nis.is_some(),
+                || {
+                    format!(
+                        "t = {t:.3} s: magnetometer sample rejected by the MEKF's innovation gate (NIS {:.3e} > {:e}); \
+                         not used by the MEKF",
+                        nis.unwrap_or(f64::NAN),
+                        mekf::NIS_GATE
+                    )
+                },
+            );
+            self.check_mekf(t, "after a magnetometer update");
         }
     }
 

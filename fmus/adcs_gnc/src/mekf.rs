@@ -48,6 +48,38 @@ pub const MAX_SUBSTEP_S: f64 = 0.1;
 /// Relative slack in ⌈h / MAX_SUBSTEP_S⌉, so that a step a rounding above 0.1 s is one sub-step.
 const SUBSTEP_SLACK: f64 = 1e-9;
 
+/// Innovation gate of the vector updates: an update whose normalised innovation squared in
+/// the plane orthogonal to ŝ, y₂ᵀS₂⁻¹y₂, exceeds this is rejected (state and covariance
+/// untouched). It is χ² with 2 degrees of freedom for a consistent filter, P(NIS > x) =
+/// e^(−x/2): 1e-217 at 1000, so a nominal measurement is never rejected even with the model
+/// errors the filter's noise does not cover (1000 is a 32σ innovation: 0.09° for a 10″ star
+/// with a converged P, 50° for the 1 µT magnetometer at 30 µT). The component along ŝ,
+/// (ŝ·y)²/σ² ≈ θ⁴/4σ² for an error θ, is not covered by S (second order) and is left out of
+/// the gate: it would refuse good stars while P is large (≈ 700 for a 10″ star at 0.05 rad).
+/// The largest NIS of the closed-loop test's default mission is given in the README.
+pub const NIS_GATE: f64 = 1000.0;
+
+/// A rate estimate above this is not trusted [rad/s]: 14 times the largest tip-off of
+/// MISSION.md; beyond it one 0.1 s sub-step turns more than 0.2 rad and neither the RK4 step
+/// nor the linearised covariance holds.
+pub const MAX_RATE_RAD_S: f64 = 2.0;
+
+/// Relative asymmetry of P tolerated by [`Mekf::health`]: |P_ij − P_ji| ≤ this √(P_ii P_jj)
+/// (P is exactly symmetric by construction; the tolerance is for restored states).
+pub const SYMMETRY_TOL: f64 = 1e-9;
+
+/// What [`Mekf::update_vector_gated`] did with a measurement.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum VectorUpdate {
+    /// Taken, with its normalised innovation squared yᵀS⁻¹y (as [`Mekf::update_vector`]).
+    Applied(f64),
+    /// Refused by the innovation gate, with the in-plane NIS y₂ᵀS₂⁻¹y₂ it tested (or NaN),
+    /// state untouched.
+    Rejected(f64),
+    /// Not usable (filter not initialised, non-finite input, singular S), state untouched.
+    Skipped,
+}
+
 /// Correlation time given to the angular-acceleration error of an inaccurate inertia: the
 /// star tracker's update interval (5 Hz) [s].
 pub const INERTIA_NOISE_TIME_S: f64 = 0.2;
@@ -487,20 +519,46 @@ impl Mekf {
     /// Computed in the plane orthogonal to ŝ (module documentation): the K, the Joseph-form P
     /// and the δx of the 3-D model, to rounding, with yᵀS⁻¹y = y₂ᵀS₂⁻¹y₂ + (ŝ·y)²/(‖ŝ‖²σ²).
     pub fn update_vector(&mut self, s_b: &Vector3<f64>, v_n: &Vector3<f64>, sigma: f64) -> Option<f64> {
+        match self.update(s_b, v_n, sigma, None) {
+            VectorUpdate::Applied(nis) => Some(nis),
+            VectorUpdate::Rejected(_) | VectorUpdate::Skipped => None,
+        }
+    }
+
+    /// [`Mekf::update_vector`] behind an innovation gate: a measurement whose in-plane NIS
+    /// y₂ᵀS₂⁻¹y₂ exceeds `nis_max` (or is NaN) is rejected before anything changes. The arithmetic of an applied
+    /// update is that of `update_vector`, in the same order (the NIS is only computed earlier).
+    pub fn update_vector_gated(
+        &mut self,
+        s_b: &Vector3<f64>,
+        v_n: &Vector3<f64>,
+        sigma: f64,
+        nis_max: f64,
+    ) -> VectorUpdate {
+        self.update(s_b, v_n, sigma, Some(nis_max))
+    }
+
+    fn update(&mut self, s_b: &Vector3<f64>, v_n: &Vector3<f64>, sigma: f64, gate: Option<f64>) -> VectorUpdate {
+        use VectorUpdate::{Applied, Rejected, Skipped};
         if !self.initialised {
-            return None;
+            return Skipped;
         }
         let s_hat = rotate(&self.q_bn.0, v_n);
         let y = s_b - s_hat;
         if !(y.x.is_finite() && y.y.is_finite() && y.z.is_finite() && sigma > 0.0) {
-            return None;
+            return Skipped;
         }
+        let passes = |nis: f64| gate.is_none_or(|g| nis <= g);
         let r = sigma * sigma;
         let n2 = s_hat.norm_squared();
         if !(n2 > 0.0) {
             // H = 0: nothing is observed; P and the state stay (up to the reset's renormalisation).
+            let nis = y.norm_squared() / r;
+            if !passes(nis) {
+                return Rejected(nis);
+            }
             self.reset(&SMatrix::<f64, 6, 1>::zeros());
-            return Some(y.norm_squared() / r);
+            return Applied(nis);
         }
         let m = PlaneMeasurement::of(&s_hat, &y, r);
         let p = rows_of_symmetric(&self.p);
@@ -508,13 +566,61 @@ impl Mekf {
         let s = Innovation2::of(&m.h, &uu, &m.rk);
         let det = s.s00 * s.s11 - s.s01 * s.s01;
         if !(det != 0.0 && det.is_finite()) {
-            return None;
+            return Skipped;
         }
         let inv_det = 1.0 / det;
+        // the gate tests the in-plane part, which S covers; the along-ŝ part is second order
+        // in the error (≈ θ⁴/4σ²) and would refuse good measurements while P is large
+        let nis2 = s.nis(inv_det, &m.y2);
+        if !passes(nis2) {
+            return Rejected(nis2);
+        }
+        let nis = nis2 + m.y3 * m.y3 / (n2 * r);
         let (kk, dx) = gain_and_correction(&uu, &s, inv_det, &m.y2);
-        self.p = joseph_update(p, &uu, &kk, &m.h, &m.rk)?;
+        let Some(p) = joseph_update(p, &uu, &kk, &m.h, &m.rk) else {
+            return Skipped;
+        };
+        self.p = p;
         self.reset(&dx);
-        Some(s.nis(inv_det, &m.y2) + m.y3 * m.y3 / (n2 * r))
+        Applied(nis)
+    }
+
+    /// Whether the state can be trusted: q and ω finite, ‖ω‖ ≤ [`MAX_RATE_RAD_S`], P finite,
+    /// symmetric within [`SYMMETRY_TOL`], with a positive diagonal and a Cholesky factor
+    /// (positive definite). Err says what failed. Read-only.
+    pub fn health(&self) -> Result<(), String> {
+        if !self.q_bn.0.iter().all(|x| x.is_finite()) {
+            return Err("attitude not finite".into());
+        }
+        let w = self.omega_bn_b.norm();
+        if !(w <= MAX_RATE_RAD_S) {
+            return Err(format!("rate estimate |omega| = {w:e} rad/s, allowed: <= {MAX_RATE_RAD_S} rad/s"));
+        }
+        let p = &self.p;
+        if !p.iter().all(|x| x.is_finite()) {
+            return Err("covariance not finite".into());
+        }
+        if let Some(i) = (0..6).find(|&i| !(p[(i, i)] > 0.0)) {
+            return Err(format!("covariance P[{i},{i}] = {:e} not positive", p[(i, i)]));
+        }
+        for i in 0..6 {
+            for j in i + 1..6 {
+                if !((p[(i, j)] - p[(j, i)]).abs() <= SYMMETRY_TOL * (p[(i, i)] * p[(j, j)]).sqrt()) {
+                    return Err(format!(
+                        "covariance not symmetric (P[{i},{j}] = {:e}, P[{j},{i}] = {:e})",
+                        p[(i, j)],
+                        p[(j, i)]
+                    ));
+                }
+            }
+        }
+        // a zero pivot gives Some with a zero (or NaN) in the factor's diagonal: refused too
+        let factor_ok = nalgebra::Cholesky::new(*p)
+            .is_some_and(|c| c.l_dirty().diagonal().iter().all(|d| *d > 0.0 && d.is_finite()));
+        if !factor_ok {
+            return Err("covariance not positive definite (no Cholesky factor)".into());
+        }
+        Ok(())
     }
 
     /// Moves the error state into the reference: q ← δq(δα) ⊗ q, ω ← ω + δω.
