@@ -828,21 +828,35 @@ def test_too_few_stars_warn_once_and_fall_back_safely():
         u.free()
 
 
+def exit_init_status(u):
+    """fmi2ExitInitializationMode returning the FMI status (fmpy's hides fmi2Warning)."""
+    return u.slave.fmi2ExitInitializationMode(u.slave.component)
+
+
 @pytest.mark.parametrize("n_stars", [0, 1])
 def test_attitude_unknown_gives_zero_wheel_torque(n_stars):
     """Truth: README — no MEKF (never 2 stars, so no q-method to start it) means no
-    attitude: zero wheel torque, mode DETUMBLE, A_BN_est = I; the warning is given at
-    initialisation (status 1, logStatusWarning); never a crash over 60 s of a turning field
-    (B-dot still commands a finite dipole within mtq_max). Exact."""
+    attitude: zero wheel torque, mode DETUMBLE, A_BN_est = I; fewer than 2 stars at the start
+    is normal operation (issue #15, OMSimulator fails on any status but fmi2OK there):
+    fmi2ExitInitializationMode answers fmi2OK and logs it as an event (status 0, logEvents),
+    no warning; never a crash over 60 s of a turning field (B-dot still commands a finite
+    dipole within mtq_max). Exact."""
     rng = np.random.default_rng(22)
     a = random_rotation(rng)
     s, v = stars_for(a, rng, 1)
     s, v = s[:n_stars], v[:n_stars]
     omega = np.array([0.01, -0.02, 0.015])
-    u = gnc(mag_b=B0_BODY, mag_valid=True, mag_seq=1, **star_inputs(s, v, 1))
+    u = Unit("adcs_gnc")
+    u.slave.setDebugLogging(True, ["logEvents"])
+    u.slave.setupExperiment(startTime=0.0)
+    set_inputs(u, mag_b=B0_BODY, mag_valid=True, mag_seq=1, **star_inputs(s, v, 1))
+    u.slave.enterInitializationMode()
     try:
-        w = warnings_of(u)
-        assert len(w) == 1 and w[0][1] == "logStatusWarning" and f"{n_stars} valid star" in w[0][2], w
+        assert exit_init_status(u) == FMI2_OK
+        u.time = 0.0
+        assert warnings_of(u) == [], warnings_of(u)
+        ev = [(st, c, m) for st, c, m in u.messages if f"{n_stars} valid star" in m]
+        assert len(ev) == 1 and ev[0][:2] == (FMI2_OK, "logEvents") and "qm_valid = false" in ev[0][2], ev
         for k in range(1, 601):
             t = k * H
             set_inputs(u, mag_b=rot(omega, -np.linalg.norm(omega) * t) @ B0_BODY, mag_seq=k + 1,
@@ -985,6 +999,62 @@ def test_bad_measurements_in_pointing_stay_safe():
     assert "t = 40.000 s: 1 valid star" in texts[0], texts
     assert "t = 60.000 s: magnetometer" in texts[1], texts
     assert np.array_equal(np.flatnonzero(r["status"] == FMI2_WARNING), [400, 600]), np.flatnonzero(r["status"])
+
+
+def test_issue15_tachometer_glitch_does_not_poison_the_gnc():
+    """Truth: issue #15, "GNC, high", through the packaged FMU — every step k the stars
+    x, y, z, (0.6, 0.8, 0) in both frames (attitude I), st_seq = mag_seq = k + 1, mag_valid,
+    mag_b = (2e-5, -1e-5, 3e-5) T, h_rw = 1e5 N m s for k = 50..52 (0 otherwise),
+    fmi2DoStep(0.1 k, 0.1). Before: A_BN_est, omega_BN_B_est and P_diag NaN after 1000 steps,
+    every status fmi2OK, nothing logged. Now: the reading is refused with one warning at
+    k = 50 naming h_rw (that step answers fmi2Warning), every output finite at every step, and
+    at the end the MEKF is initialised at the identity (< 1e-6 rad) with P_diag > 0."""
+    stars = np.array([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0], [0.6, 0.8, 0]])
+    u = gnc(mag_b=B0_BODY, mag_valid=True, mag_seq=0)
+    outs = [n for b in ("m_cmd", "rw_torque_cmd", "A_BN_est", "omega_BN_B_est", "P_diag", "tau_demand_B")
+            for n in u.names(b)]
+    vrs = [u.vr[n] for n in outs]
+    try:
+        h_rw_warnings = []
+        for k in range(1000):
+            set_inputs(u, st_n=4, st_s=stars, st_v=stars, st_seq=k + 1, mag_seq=k + 1, mag_valid=True, mag_b=B0_BODY,
+                       h_rw=1e5 if 50 <= k <= 52 else 0.0)
+            since = len(u.messages)
+            u.time = 0.1 * k
+            status = do_step(u)
+            assert status in (FMI2_OK, FMI2_WARNING), (k, status)
+            assert np.all(np.isfinite(u.slave.getReal(vrs))), k
+            h_rw_warnings += [(k, status, m) for _, _, m in warnings_of(u, since) if "h_rw" in m]
+        assert len(h_rw_warnings) == 1 and h_rw_warnings[0][:2] == (50, FMI2_WARNING), h_rw_warnings
+        assert "refused" in h_rw_warnings[0][2], h_rw_warnings
+        assert u.get("mekf_initialised") == 1.0 and u.get("qm_valid") == 1.0
+        assert principal_angle(u.get("A_BN_est"), np.eye(3)) < 1e-6
+        assert np.all(u.get("P_diag") > 0.0)
+    finally:
+        u.free()
+
+
+def test_issue15_field_of_minus_one_tesla_is_refused():
+    """Truth: issue #15, "the same in the closed loop with mag_b[2] held at -1 T", on this
+    file's closed loop in POINTING: mag_b[2] = -1 T from 40 s to 50 s. Before: NaN outputs with
+    fmi2OK. Now: every output finite, one warning (fmi2Warning at 40 s only) naming the
+    magnetometer and the bound 1e-3 T, zero dipole while it lasts, and the attitude estimate
+    within 0.05 deg of the truth throughout (the bound of test_bad_measurements_in_pointing_stay_safe)."""
+
+    def hook(k, t, inp):
+        if 40.0 <= t < 50.0:
+            inp["mag_b"] = np.array([inp["mag_b"][0], -1.0, inp["mag_b"][2]])
+
+    r = pointing_instance_run(hook)
+    t = r["t"]
+    for key in ("m_cmd", "rw", "a_est", "w_est", "p_diag", "tau_demand"):
+        assert np.all(np.isfinite(r[key])), key
+    held = (t > 40.0 - 1e-9) & (t < 50.0 - 1e-9)
+    assert np.all(r["m_cmd"][held] == 0.0)
+    warn = [m for s, c, m in r["messages"] if s == FMI2_WARNING]
+    assert len(warn) == 1 and "t = 40.000 s: magnetometer" in warn[0] and "1e-3 T" in warn[0], warn
+    assert np.array_equal(np.flatnonzero(r["status"] == FMI2_WARNING), [400]), np.flatnonzero(r["status"])
+    assert np.degrees(r["att_err"][t >= 20.0].max()) < 0.05, np.degrees(r["att_err"][t >= 20.0].max())
 
 
 @pytest.mark.parametrize(

@@ -116,10 +116,11 @@ fn kepler_position(a: f64, e: f64, i: f64, t: f64) -> Vector3<f64> {
     Vector3::new(x, y * i.cos(), y * i.sin())
 }
 
-struct Truth {
-    a: Matrix3<f64>,
-    w: Vector3<f64>,
-    h: f64,
+#[derive(Clone)]
+pub struct Truth {
+    pub a: Matrix3<f64>,
+    pub w: Vector3<f64>,
+    pub h: f64,
 }
 
 /// The synthetic star catalogue: 4500 random directions with magnitudes in [0, 6).
@@ -133,6 +134,7 @@ fn catalogue(rng: &mut ChaCha8Rng) -> Vec<(Vector3<f64>, f64)> {
 }
 
 /// The magnetometer and the star tracker of the truth model.
+#[derive(Clone)]
 struct Sensors<'a> {
     sc: &'a Scenario,
     field: DipoleField,
@@ -204,6 +206,7 @@ impl Sensors<'_> {
 const TRUTH_SUBSTEPS: usize = 2;
 
 /// The rigid body with its wheel: the torques and the RK4 integration.
+#[derive(Clone)]
 struct Dynamics<'a> {
     sc: &'a Scenario,
     field: DipoleField,
@@ -410,48 +413,102 @@ fn trace(
     );
 }
 
+/// The closed loop as a state that steps: truth, sensors, the GNC and its latest outputs
+/// (`Clone`: a run can be forked, e.g. to try glitches from one converged state).
+#[derive(Clone)]
+pub struct Loop<'a> {
+    sensors: Sensors<'a>,
+    dynamics: Dynamics<'a>,
+    rng: ChaCha8Rng,
+    pub gnc: Gnc,
+    pub x: Truth,
+    pub out: GncOutputs,
+    /// Steps taken.
+    pub k: usize,
+}
+
+impl<'a> Loop<'a> {
+    /// Truth at `sc.a0`, `sc.omega0`, the GNC initialised with the measurements at t = 0.
+    pub fn new(sc: &'a Scenario, params: GncParams) -> Loop<'a> {
+        let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
+        let field = DipoleField::igrf13_2020(FieldModel::Tilted);
+        let sensors = Sensors {
+            sc,
+            field,
+            cat: catalogue(&mut rng),
+            cos_half_fov: 30f64.to_radians().cos(),
+            mag_mis: dcm_from_rotation_vector(&sc.mag_misalign),
+        };
+        let inertia = sc.inertia;
+        let dynamics =
+            Dynamics { sc, field, inertia, inertia_inv: inertia.try_inverse().unwrap(), rw_hmax: params.rw_h_max_nms };
+        let mut gnc = Gnc::new(params).expect("params");
+        let x = Truth { a: sc.a0, w: sc.omega0, h: 0.0 };
+        let out = gnc.initialize(0.0, &sensors.sense(&x, 0.0, true, &mut rng)).clone();
+        Loop { sensors, dynamics, rng, gnc, x, out, k: 0 }
+    }
+
+    /// Time of the latest step's end [s].
+    pub fn t(&self) -> f64 {
+        self.k as f64 * self.dynamics.sc.h_gnc_s
+    }
+
+    /// One GNC step: the truth over [t, t + h] under the applied dipole and wheel torque (the
+    /// momentum-limited sub-steps are returned), the sensors at t + h (a star set every other
+    /// step), `glitch` may alter them, then the GNC.
+    pub fn step(&mut self, m_app: &Vector3<f64>, hdot: f64, glitch: impl FnOnce(f64, &mut Measurements)) -> usize {
+        let h = self.dynamics.sc.h_gnc_s;
+        let t0 = self.k as f64 * h;
+        let limited = self.dynamics.advance(&mut self.x, t0, h, m_app, hdot);
+        let t1 = t0 + h;
+        let st_new = (self.k + 1).is_multiple_of(2);
+        let mut meas = self.sensors.sense(&self.x, t1, st_new, &mut self.rng);
+        glitch(t1, &mut meas);
+        self.out = self.gnc.step(t0, h, &meas).clone();
+        self.k += 1;
+        limited
+    }
+
+    /// The actuators without saturation counts: per-axis dipole clamp, wheel torque clamp.
+    pub fn actuate(&self) -> (Vector3<f64>, f64) {
+        let p = self.gnc.params();
+        (
+            self.out.m_cmd_b_am2.map(|c| c.clamp(-p.mtq_max_am2, p.mtq_max_am2)),
+            self.out.rw_torque_cmd_nm.clamp(-p.rw_torque_max_nm, p.rw_torque_max_nm),
+        )
+    }
+
+    /// The estimation errors of the latest outputs: attitude [rad] and rate [rad/s].
+    pub fn estimation_error(&self) -> (f64, f64) {
+        (principal_angle(&self.out.a_bn_est, &self.x.a), (self.out.omega_bn_b_est_rad_s - self.x.w).norm())
+    }
+}
+
 /// The closed loop: truth, sensors, the GNC every `h_gnc_s` (truth in `TRUTH_SUBSTEPS` RK4
 /// sub-steps), star sets every other step; the metrics of the run.
 pub fn run(sc: &Scenario, params: GncParams) -> Metrics {
-    let mut rng = ChaCha8Rng::seed_from_u64(sc.seed);
-    let field = DipoleField::igrf13_2020(FieldModel::Tilted);
-    let sensors = Sensors {
-        sc,
-        field,
-        cat: catalogue(&mut rng),
-        cos_half_fov: 30f64.to_radians().cos(),
-        mag_mis: dcm_from_rotation_vector(&sc.mag_misalign),
-    };
-    let inertia = sc.inertia;
-    let dynamics =
-        Dynamics { sc, field, inertia, inertia_inv: inertia.try_inverse().unwrap(), rw_hmax: params.rw_h_max_nms };
     let (mtq_max, rw_tmax) = (params.mtq_max_am2, params.rw_torque_max_nm);
     let target = params.a_target_bn;
-    let mut gnc = Gnc::new(params).expect("params");
-    let mut x = Truth { a: sc.a0, w: sc.omega0, h: 0.0 };
+    let inertia = sc.inertia;
+    let mut lp = Loop::new(sc, params);
     let mut rec = Recorder::new(sc, inertia, target);
 
-    let mut out = gnc.initialize(0.0, &sensors.sense(&x, 0.0, true, &mut rng)).clone();
     let h = sc.h_gnc_s;
     let n_steps = (sc.duration_s / h).round() as usize;
     for k in 0..n_steps {
-        let t0 = k as f64 * h;
-        let (m_app, hdot) = rec.actuate(&out, mtq_max, rw_tmax);
-        rec.met.rw_momentum_limited_steps += dynamics.advance(&mut x, t0, h, &m_app, hdot);
-        let t1 = t0 + h;
-        let st_new = (k + 1) % 2 == 0;
-        let meas = sensors.sense(&x, t1, st_new, &mut rng);
-        out = gnc.step(t0, h, &meas).clone();
-        rec.met.events.extend(gnc.take_events());
+        let (m_app, hdot) = rec.actuate(&lp.out, mtq_max, rw_tmax);
+        rec.met.rw_momentum_limited_steps += lp.step(&m_app, hdot, |_, _| {});
+        let t1 = k as f64 * h + h;
+        rec.met.events.extend(lp.gnc.take_events());
 
-        let wn = x.w.norm();
+        let wn = lp.x.w.norm();
         if rec.rates(t1, wn) {
             break;
         }
-        rec.after_step(&x, &out, t1, wn);
+        rec.after_step(&lp.x, &lp.out, t1, wn);
         if let Some(every) = sc.trace_every_s {
             if (k + 1) % ((every / h).round() as usize) == 0 {
-                trace(&sensors, &x, &out, t1, wn, &inertia, &target);
+                trace(&lp.sensors, &lp.x, &lp.out, t1, wn, &inertia, &target);
             }
         }
         if let Some(d) = sc.stop_after_pointing_s {
