@@ -61,20 +61,20 @@
   <DefaultExperiment startTime="0" stopTime="17030" stepSize="0.1"/>
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="m_cmd[1]" valueReference="0" description="Commanded magnetorquer dipole, body axes" causality="input" variability="continuous">
-      <Real start="0" unit="A.m2"/>
+    <ScalarVariable name="m_cmd[1]" valueReference="0" description="Commanded magnetorquer dipole, body axes (saturated per axis to mtq_max, so any finite value is harmless; the bound only flags a wiring or unit error)" causality="input" variability="continuous">
+      <Real start="0" unit="A.m2" min="-100000000" max="100000000"/>
     </ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="m_cmd[2]" valueReference="1" description="Commanded magnetorquer dipole, body axes" causality="input" variability="continuous">
-      <Real start="0" unit="A.m2"/>
+    <ScalarVariable name="m_cmd[2]" valueReference="1" description="Commanded magnetorquer dipole, body axes (saturated per axis to mtq_max, so any finite value is harmless; the bound only flags a wiring or unit error)" causality="input" variability="continuous">
+      <Real start="0" unit="A.m2" min="-100000000" max="100000000"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="m_cmd[3]" valueReference="2" description="Commanded magnetorquer dipole, body axes" causality="input" variability="continuous">
-      <Real start="0" unit="A.m2"/>
+    <ScalarVariable name="m_cmd[3]" valueReference="2" description="Commanded magnetorquer dipole, body axes (saturated per axis to mtq_max, so any finite value is harmless; the bound only flags a wiring or unit error)" causality="input" variability="continuous">
+      <Real start="0" unit="A.m2" min="-100000000" max="100000000"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="rw_torque_cmd" valueReference="3" description="Commanded torque on the wheel about +Z_B (the body feels the opposite)" causality="input" variability="continuous">
-      <Real start="0" unit="N.m" displayUnit="mN.m"/>
+    <ScalarVariable name="rw_torque_cmd" valueReference="3" description="Commanded torque on the wheel about +Z_B (the body feels the opposite; clamped to rw_torque_max, the bound is 10 x its largest)" causality="input" variability="continuous">
+      <Real start="0" unit="N.m" displayUnit="mN.m" min="-10000" max="10000"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="A_BN[1,1]" valueReference="4" description="Attitude DCM, v_B = A_BN v_N" causality="output" variability="continuous" initial="calculated">
@@ -245,144 +245,144 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="J[1,1]" valueReference="46" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="62.46" unit="kg.m2"/>
+    <ScalarVariable name="J[1,1]" valueReference="46" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="62.46" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="J[1,2]" valueReference="47" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="kg.m2"/>
+    <ScalarVariable name="J[1,2]" valueReference="47" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="J[1,3]" valueReference="48" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="kg.m2"/>
+    <ScalarVariable name="J[1,3]" valueReference="48" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="J[2,1]" valueReference="49" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="kg.m2"/>
+    <ScalarVariable name="J[2,1]" valueReference="49" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="J[2,2]" valueReference="50" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="81.04" unit="kg.m2"/>
+    <ScalarVariable name="J[2,2]" valueReference="50" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="81.04" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="J[2,3]" valueReference="51" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="kg.m2"/>
+    <ScalarVariable name="J[2,3]" valueReference="51" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="J[3,1]" valueReference="52" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="kg.m2"/>
+    <ScalarVariable name="J[3,1]" valueReference="52" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="J[3,2]" valueReference="53" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="kg.m2"/>
+    <ScalarVariable name="J[3,2]" valueReference="53" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="J[3,3]" valueReference="54" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality" causality="parameter" variability="fixed" initial="exact">
-      <Real start="62.45" unit="kg.m2"/>
+    <ScalarVariable name="J[3,3]" valueReference="54" description="Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality (|element| &lt;= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="62.45" unit="kg.m2" min="-10000000000" max="10000000000"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="orbit_a" valueReference="55" description="Semi-major axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6878000" unit="m" displayUnit="km" min="0"/>
+    <ScalarVariable name="orbit_a" valueReference="55" description="Semi-major axis (above the Earth radius; at most 1e6 km, beyond the Moon)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6878000" unit="m" displayUnit="km" min="6378137" max="1000000000"/>
     </ScalarVariable>
     <!-- index 57 -->
     <ScalarVariable name="orbit_e" valueReference="56" description="Eccentricity; refused if not in [0, 1) or if the perigee is below the Earth&apos;s surface" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.02" unit="1" min="0"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="orbit_i" valueReference="57" description="Inclination" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.6981317007977318" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="orbit_i" valueReference="57" description="Inclination, 0 to pi" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.6981317007977318" unit="rad" displayUnit="deg" min="0" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="orbit_raan" valueReference="58" description="Right ascension of the ascending node" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="orbit_raan" valueReference="58" description="Right ascension of the ascending node (within two turns either way: catches degrees given as radians)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad" displayUnit="deg" min="-12.566370614359172" max="12.566370614359172"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="orbit_argp" valueReference="59" description="Argument of perigee" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="orbit_argp" valueReference="59" description="Argument of perigee (within two turns either way)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad" displayUnit="deg" min="-12.566370614359172" max="12.566370614359172"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="orbit_nu0" valueReference="60" description="True anomaly at t = 0" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="orbit_nu0" valueReference="60" description="True anomaly at t = 0 (within two turns either way)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad" displayUnit="deg" min="-12.566370614359172" max="12.566370614359172"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="omega0_BN_B[1]" valueReference="61" description="Initial body rate, body axes" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.08" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="omega0_BN_B[1]" valueReference="61" description="Initial body rate, body axes (per axis &lt;= 20 rad/s, 190 rpm; and |omega0| h_max_internal &lt;= 1 rad, what one RK4 step follows)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.08" unit="rad/s" displayUnit="deg/s" min="-20" max="20"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="omega0_BN_B[2]" valueReference="62" description="Initial body rate, body axes" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.08" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="omega0_BN_B[2]" valueReference="62" description="Initial body rate, body axes (per axis &lt;= 20 rad/s, 190 rpm; and |omega0| h_max_internal &lt;= 1 rad, what one RK4 step follows)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.08" unit="rad/s" displayUnit="deg/s" min="-20" max="20"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="omega0_BN_B[3]" valueReference="63" description="Initial body rate, body axes" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.08" unit="rad/s" displayUnit="deg/s"/>
+    <ScalarVariable name="omega0_BN_B[3]" valueReference="63" description="Initial body rate, body axes (per axis &lt;= 20 rad/s, 190 rpm; and |omega0| h_max_internal &lt;= 1 rad, what one RK4 step follows)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.08" unit="rad/s" displayUnit="deg/s" min="-20" max="20"/>
     </ScalarVariable>
     <!-- index 65 -->
     <ScalarVariable name="A0_BN[1,1]" valueReference="64" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="1"/>
+      <Real start="1" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 66 -->
     <ScalarVariable name="A0_BN[1,2]" valueReference="65" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="1"/>
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 67 -->
     <ScalarVariable name="A0_BN[1,3]" valueReference="66" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="1"/>
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 68 -->
     <ScalarVariable name="A0_BN[2,1]" valueReference="67" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="1"/>
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 69 -->
     <ScalarVariable name="A0_BN[2,2]" valueReference="68" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="1"/>
+      <Real start="1" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 70 -->
     <ScalarVariable name="A0_BN[2,3]" valueReference="69" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="1"/>
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 71 -->
     <ScalarVariable name="A0_BN[3,1]" valueReference="70" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="1"/>
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 72 -->
     <ScalarVariable name="A0_BN[3,2]" valueReference="71" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="1"/>
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 73 -->
     <ScalarVariable name="A0_BN[3,3]" valueReference="72" description="Initial attitude DCM; must be orthonormal with det +1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="1"/>
+      <Real start="1" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="h_rw0" valueReference="73" description="Initial wheel momentum" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="N.m.s"/>
+    <ScalarVariable name="h_rw0" valueReference="73" description="Initial wheel momentum (within the wheel&apos;s limit)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="N.m.s" min="-10000" max="10000"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="m_res_B[1]" valueReference="74" description="Residual spacecraft dipole, body axes" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.05" unit="A.m2"/>
+    <ScalarVariable name="m_res_B[1]" valueReference="74" description="Residual spacecraft dipole, body axes (&lt;= 1e3 A.m2 per axis: beyond any spacecraft&apos;s magnetorquers)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.05" unit="A.m2" min="-1000" max="1000"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="m_res_B[2]" valueReference="75" description="Residual spacecraft dipole, body axes" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.05" unit="A.m2"/>
+    <ScalarVariable name="m_res_B[2]" valueReference="75" description="Residual spacecraft dipole, body axes (&lt;= 1e3 A.m2 per axis: beyond any spacecraft&apos;s magnetorquers)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.05" unit="A.m2" min="-1000" max="1000"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="m_res_B[3]" valueReference="76" description="Residual spacecraft dipole, body axes" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1" unit="A.m2"/>
+    <ScalarVariable name="m_res_B[3]" valueReference="76" description="Residual spacecraft dipole, body axes (&lt;= 1e3 A.m2 per axis: beyond any spacecraft&apos;s magnetorquers)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1" unit="A.m2" min="-1000" max="1000"/>
     </ScalarVariable>
     <!-- index 78 -->
     <ScalarVariable name="field_model" valueReference="77" description="0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="field_g10" valueReference="78" description="Dipole Gauss coefficient g10 (IGRF-13, 2020)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-29404.8" unit="nT"/>
+    <ScalarVariable name="field_g10" valueReference="78" description="Dipole Gauss coefficient g10 (IGRF-13, 2020; |value| &lt;= 1e6 nT, 30 x the Earth&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-29404.8" unit="nT" min="-1000000" max="1000000"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="field_g11" valueReference="79" description="Dipole Gauss coefficient g11 (IGRF-13, 2020)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-1450.9" unit="nT"/>
+    <ScalarVariable name="field_g11" valueReference="79" description="Dipole Gauss coefficient g11 (IGRF-13, 2020; |value| &lt;= 1e6 nT)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1450.9" unit="nT" min="-1000000" max="1000000"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="field_h11" valueReference="80" description="Dipole Gauss coefficient h11 (IGRF-13, 2020)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4652.5" unit="nT"/>
+    <ScalarVariable name="field_h11" valueReference="80" description="Dipole Gauss coefficient h11 (IGRF-13, 2020; |value| &lt;= 1e6 nT)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4652.5" unit="nT" min="-1000000" max="1000000"/>
     </ScalarVariable>
     <!-- index 82 -->
     <ScalarVariable name="gravity_gradient" valueReference="81" description="Gravity-gradient torque on" causality="parameter" variability="fixed" initial="exact">
@@ -393,28 +393,28 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="mtq_max" valueReference="83" description="Magnetorquer saturation, per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="30" unit="A.m2" min="0"/>
+    <ScalarVariable name="mtq_max" valueReference="83" description="Magnetorquer saturation, per axis (&gt; 0; &lt;= 1e3 A.m2, beyond any magnetorquer)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="30" unit="A.m2" min="0" max="1000"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="rw_torque_max" valueReference="84" description="Wheel torque limit" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0265" unit="N.m" displayUnit="mN.m" min="0"/>
+    <ScalarVariable name="rw_torque_max" valueReference="84" description="Wheel torque limit (&gt; 0; &lt;= 1e3 N.m, a large CMG&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0265" unit="N.m" displayUnit="mN.m" min="0" max="1000"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="rw_h_max" valueReference="85" description="Wheel momentum limit" causality="parameter" variability="fixed" initial="exact">
-      <Real start="18" unit="N.m.s" min="0"/>
+    <ScalarVariable name="rw_h_max" valueReference="85" description="Wheel momentum limit (&gt; 0; &lt;= 1e4 N.m.s, twice an ISS CMG&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="18" unit="N.m.s" min="0" max="10000"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="rw_speed_max" valueReference="86" description="Wheel speed limit" causality="parameter" variability="fixed" initial="exact">
-      <Real start="418.87902047863906" unit="rad/s" displayUnit="rpm" min="0"/>
+    <ScalarVariable name="rw_speed_max" valueReference="86" description="Wheel speed limit (&gt; 0; &lt;= 1e4 rad/s, 95 000 rpm)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="418.87902047863906" unit="rad/s" displayUnit="rpm" min="0" max="10000"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="rw_inertia" valueReference="87" description="Wheel inertia about its axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.04297" unit="kg.m2" min="0"/>
+    <ScalarVariable name="rw_inertia" valueReference="87" description="Wheel inertia about its axis (&gt; 0; &lt;= 1e3 kg.m2)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.04297" unit="kg.m2" min="0" max="1000"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="h_max_internal" valueReference="88" description="Largest internal integration step" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1" unit="s" min="0"/>
+    <ScalarVariable name="h_max_internal" valueReference="88" description="Largest internal integration step (&gt;= 1e-6 s: a 1 s step then needs 1e6 RK4 steps, the most one step may take)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1" unit="s" min="1e-6" max="100"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -40,52 +40,52 @@
   <DefaultExperiment startTime="0" stopTime="17030" stepSize="0.1"/>
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="A_BN[1,1]" valueReference="0" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="1" unit="1"/>
+    <ScalarVariable name="A_BN[1,1]" valueReference="0" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="1" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="A_BN[1,2]" valueReference="1" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="0" unit="1"/>
+    <ScalarVariable name="A_BN[1,2]" valueReference="1" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="A_BN[1,3]" valueReference="2" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="0" unit="1"/>
+    <ScalarVariable name="A_BN[1,3]" valueReference="2" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="A_BN[2,1]" valueReference="3" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="0" unit="1"/>
+    <ScalarVariable name="A_BN[2,1]" valueReference="3" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="A_BN[2,2]" valueReference="4" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="1" unit="1"/>
+    <ScalarVariable name="A_BN[2,2]" valueReference="4" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="1" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="A_BN[2,3]" valueReference="5" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="0" unit="1"/>
+    <ScalarVariable name="A_BN[2,3]" valueReference="5" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="A_BN[3,1]" valueReference="6" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="0" unit="1"/>
+    <ScalarVariable name="A_BN[3,1]" valueReference="6" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="A_BN[3,2]" valueReference="7" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="0" unit="1"/>
+    <ScalarVariable name="A_BN[3,2]" valueReference="7" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="0" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="A_BN[3,3]" valueReference="8" description="True attitude from the plant, v_B = A_BN v_N" causality="input" variability="continuous">
-      <Real start="1" unit="1"/>
+    <ScalarVariable name="A_BN[3,3]" valueReference="8" description="True attitude from the plant, v_B = A_BN v_N (a rotation: |element| &lt;= 1)" causality="input" variability="continuous">
+      <Real start="1" unit="1" min="-1.1" max="1.1"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="b_B[1]" valueReference="9" description="True geomagnetic field from the plant, body axes" causality="input" variability="continuous">
-      <Real start="2e-5" unit="T" displayUnit="nT"/>
+    <ScalarVariable name="b_B[1]" valueReference="9" description="True geomagnetic field from the plant, body axes (|value| &lt;= 1e-2 T, 150 x the Earth&apos;s at its surface)" causality="input" variability="continuous">
+      <Real start="2e-5" unit="T" displayUnit="nT" min="-0.01" max="0.01"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="b_B[2]" valueReference="10" description="True geomagnetic field from the plant, body axes" causality="input" variability="continuous">
-      <Real start="-1e-5" unit="T" displayUnit="nT"/>
+    <ScalarVariable name="b_B[2]" valueReference="10" description="True geomagnetic field from the plant, body axes (|value| &lt;= 1e-2 T, 150 x the Earth&apos;s at its surface)" causality="input" variability="continuous">
+      <Real start="-1e-5" unit="T" displayUnit="nT" min="-0.01" max="0.01"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="b_B[3]" valueReference="11" description="True geomagnetic field from the plant, body axes" causality="input" variability="continuous">
-      <Real start="3e-5" unit="T" displayUnit="nT"/>
+    <ScalarVariable name="b_B[3]" valueReference="11" description="True geomagnetic field from the plant, body axes (|value| &lt;= 1e-2 T, 150 x the Earth&apos;s at its surface)" causality="input" variability="continuous">
+      <Real start="3e-5" unit="T" displayUnit="nT" min="-0.01" max="0.01"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="mag_b[1]" valueReference="12" description="Measured magnetic field, body axes (held between samples)" causality="output" variability="continuous" initial="calculated">
@@ -249,127 +249,127 @@
     </ScalarVariable>
     <!-- index 53 -->
     <ScalarVariable name="mag_period" valueReference="52" description="Magnetometer sample period" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1" unit="s" min="0"/>
+      <Real start="0.1" unit="s" min="1e-6" max="1000000"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="mag_noise_density" valueReference="53" description="White-noise density, one-sided" causality="parameter" variability="fixed" initial="exact">
-      <Real start="5e-10" unit="T/rtHz" displayUnit="pT/rtHz" min="0"/>
+    <ScalarVariable name="mag_noise_density" valueReference="53" description="White-noise density, one-sided (&lt;= 1 uT/rtHz, 2000 x the datasheet&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="5e-10" unit="T/rtHz" displayUnit="pT/rtHz" min="0" max="1e-6"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="mag_resolution" valueReference="54" description="Quantisation step (0: no quantisation)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="7.324e-9" unit="T" displayUnit="nT" min="0"/>
+    <ScalarVariable name="mag_resolution" valueReference="54" description="Quantisation step (0: no quantisation; otherwise &gt;= 1e-12 T, so that b/step stays finite, and &lt; mag_range)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="7.324e-9" unit="T" displayUnit="nT" min="0" max="0.01"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="mag_range" valueReference="55" description="Per-axis saturation (full scale)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6e-5" unit="T" displayUnit="nT" min="0"/>
+    <ScalarVariable name="mag_range" valueReference="55" description="Per-axis saturation (full scale; 100 nT to 1e-2 T: the non-linearity term (b/range)^2 stays finite)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="6e-5" unit="T" displayUnit="nT" min="1e-7" max="0.01"/>
     </ScalarVariable>
     <!-- index 57 -->
     <ScalarVariable name="mag_misalignment[1]" valueReference="56" description="Sensor mounting misalignment, small rotation vector of the sensor frame relative to B" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0017453292519943296" unit="rad" displayUnit="deg"/>
+      <Real start="0.0017453292519943296" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 58 -->
     <ScalarVariable name="mag_misalignment[2]" valueReference="57" description="Sensor mounting misalignment, small rotation vector of the sensor frame relative to B" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-0.0017453292519943296" unit="rad" displayUnit="deg"/>
+      <Real start="-0.0017453292519943296" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 59 -->
     <ScalarVariable name="mag_misalignment[3]" valueReference="58" description="Sensor mounting misalignment, small rotation vector of the sensor frame relative to B" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0017453292519943296" unit="rad" displayUnit="deg"/>
+      <Real start="0.0017453292519943296" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="mag_nonorthogonality[1]" valueReference="59" description="Non-orthogonality angles of the axis pairs xy, yz, zx" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.008726646259971648" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="mag_nonorthogonality[1]" valueReference="59" description="Non-orthogonality angles of the axis pairs xy, yz, zx (small angles)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.008726646259971648" unit="rad" displayUnit="deg" min="-0.1" max="0.1"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="mag_nonorthogonality[2]" valueReference="60" description="Non-orthogonality angles of the axis pairs xy, yz, zx" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-0.008726646259971648" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="mag_nonorthogonality[2]" valueReference="60" description="Non-orthogonality angles of the axis pairs xy, yz, zx (small angles)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-0.008726646259971648" unit="rad" displayUnit="deg" min="-0.1" max="0.1"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="mag_nonorthogonality[3]" valueReference="61" description="Non-orthogonality angles of the axis pairs xy, yz, zx" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.008726646259971648" unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="mag_nonorthogonality[3]" valueReference="61" description="Non-orthogonality angles of the axis pairs xy, yz, zx (small angles)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.008726646259971648" unit="rad" displayUnit="deg" min="-0.1" max="0.1"/>
     </ScalarVariable>
     <!-- index 63 -->
     <ScalarVariable name="mag_scale[1]" valueReference="62" description="Scale-factor error per axis (gain 1 + s)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.005" unit="1"/>
+      <Real start="0.005" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 64 -->
     <ScalarVariable name="mag_scale[2]" valueReference="63" description="Scale-factor error per axis (gain 1 + s)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-0.003" unit="1"/>
+      <Real start="-0.003" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 65 -->
     <ScalarVariable name="mag_scale[3]" valueReference="64" description="Scale-factor error per axis (gain 1 + s)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.002" unit="1"/>
+      <Real start="0.002" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 66 -->
     <ScalarVariable name="mag_scale_asymmetry[1]" valueReference="65" description="Scale-factor asymmetry per axis, (K+ - K-)/K" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="1"/>
+      <Real start="0.001" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 67 -->
     <ScalarVariable name="mag_scale_asymmetry[2]" valueReference="66" description="Scale-factor asymmetry per axis, (K+ - K-)/K" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-0.001" unit="1"/>
+      <Real start="-0.001" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 68 -->
     <ScalarVariable name="mag_scale_asymmetry[3]" valueReference="67" description="Scale-factor asymmetry per axis, (K+ - K-)/K" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.001" unit="1"/>
+      <Real start="0.001" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 69 -->
     <ScalarVariable name="mag_scale_nonlinearity[1]" valueReference="68" description="Scale-factor non-linearity per axis, error at full scale as a fraction of full scale" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.00015" unit="1"/>
+      <Real start="0.00015" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 70 -->
     <ScalarVariable name="mag_scale_nonlinearity[2]" valueReference="69" description="Scale-factor non-linearity per axis, error at full scale as a fraction of full scale" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.00015" unit="1"/>
+      <Real start="0.00015" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 71 -->
     <ScalarVariable name="mag_scale_nonlinearity[3]" valueReference="70" description="Scale-factor non-linearity per axis, error at full scale as a fraction of full scale" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.00015" unit="1"/>
+      <Real start="0.00015" unit="1" min="-0.5" max="0.5"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="mag_bias0[1]" valueReference="71" description="Initial bias per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="5.0000000000000004e-8" unit="T" displayUnit="nT"/>
+    <ScalarVariable name="mag_bias0[1]" valueReference="71" description="Initial bias per axis (|value| &lt;= mag_range)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="5.0000000000000004e-8" unit="T" displayUnit="nT" min="-0.01" max="0.01"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="mag_bias0[2]" valueReference="72" description="Initial bias per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-3.0000000000000004e-8" unit="T" displayUnit="nT"/>
+    <ScalarVariable name="mag_bias0[2]" valueReference="72" description="Initial bias per axis (|value| &lt;= mag_range)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-3.0000000000000004e-8" unit="T" displayUnit="nT" min="-0.01" max="0.01"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="mag_bias0[3]" valueReference="73" description="Initial bias per axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2e-8" unit="T" displayUnit="nT"/>
+    <ScalarVariable name="mag_bias0[3]" valueReference="73" description="Initial bias per axis (|value| &lt;= mag_range)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2e-8" unit="T" displayUnit="nT" min="-0.01" max="0.01"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="mag_bias_random_walk" valueReference="74" description="Bias random-walk coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.0000000000000002e-11" unit="T/rts" displayUnit="nT/rts" min="0"/>
+    <ScalarVariable name="mag_bias_random_walk" valueReference="74" description="Bias random-walk coefficient (&lt;= 1 uT/rts, 5e4 x the default: the bias stays finite over any run)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.0000000000000002e-11" unit="T/rts" displayUnit="nT/rts" min="0" max="1e-6"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="mag_pink_noise" valueReference="75" description="Pink (1/f) noise coefficient h, one-sided PSD h^2/f" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0000000000000002e-10" unit="T" displayUnit="nT" min="0"/>
+    <ScalarVariable name="mag_pink_noise" valueReference="75" description="Pink (1/f) noise coefficient h, one-sided PSD h^2/f (&lt;= 1 uT, 1e4 x the default)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0000000000000002e-10" unit="T" displayUnit="nT" min="0" max="1e-6"/>
     </ScalarVariable>
     <!-- index 77 -->
     <ScalarVariable name="st_period" valueReference="76" description="Star tracker update period" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2" unit="s" min="0"/>
+      <Real start="0.2" unit="s" min="1e-6" max="1000000"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="st_fov" valueReference="77" description="Field of view, full cone angle" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0471975511965976" unit="rad" displayUnit="deg" min="0"/>
+    <ScalarVariable name="st_fov" valueReference="77" description="Field of view, full cone angle (&gt; 0, &lt;= pi)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0471975511965976" unit="rad" displayUnit="deg" min="0" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="st_sigma" valueReference="78" description="Per-star noise, 1 sigma per cross axis" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.8481368110953604e-5" unit="rad" displayUnit="arcsec" min="0"/>
+    <ScalarVariable name="st_sigma" valueReference="78" description="Per-star noise, 1 sigma per cross axis (&lt;= 0.1 rad: the small-rotation model)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4.8481368110953604e-5" unit="rad" displayUnit="arcsec" min="0" max="0.1"/>
     </ScalarVariable>
     <!-- index 80 -->
     <ScalarVariable name="st_vmag_limit" valueReference="79" description="Faintest star kept" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6" unit="mag"/>
+      <Real start="6" unit="mag" min="-30" max="30"/>
     </ScalarVariable>
     <!-- index 81 -->
     <ScalarVariable name="st_misalignment[1]" valueReference="80" description="Star tracker mounting error, small rotation vector; boresight +Z_B when zero" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad" displayUnit="deg"/>
+      <Real start="0" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 82 -->
     <ScalarVariable name="st_misalignment[2]" valueReference="81" description="Star tracker mounting error, small rotation vector; boresight +Z_B when zero" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad" displayUnit="deg"/>
+      <Real start="0" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 83 -->
     <ScalarVariable name="st_misalignment[3]" valueReference="82" description="Star tracker mounting error, small rotation vector; boresight +Z_B when zero" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="rad" displayUnit="deg"/>
+      <Real start="0" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -12,6 +12,21 @@ use std::fmt;
 /// One arcsecond [rad].
 pub const ARCSEC: f64 = std::f64::consts::PI / (180.0 * 3600.0);
 
+// Plausibility bounds (issue 15), the same as the `min`/`max` of the variable table
+// (adcs_gnc_model): far beyond any spacecraft or tuning, far below what overflows.
+/// Largest |element| of `J` [kg m²]: 100 × the ISS; the eigenvalue check stays finite
+/// (J ≥ 1e15 gave NaN estimates).
+pub const MAX_INERTIA_KG_M2: f64 = 1e10;
+/// Largest |field_g10|, |field_g11|, |field_h11| [nT].
+pub const MAX_FIELD_COEFFICIENT_NT: f64 = 1e6;
+/// Largest `mekf_q_att` [rad²/s] and `mekf_q_rate` [rad²/s³] (1e14 and 1e13 × the defaults;
+/// `mekf_q_rate` ≥ 1e15 gave NaN estimates).
+pub const MAX_MEKF_Q: f64 = 1.0;
+/// Largest `mekf_p0_att` [rad]: an attitude error is at most π.
+pub const MAX_MEKF_P0_ATT_RAD: f64 = std::f64::consts::PI;
+/// Largest `mekf_p0_rate` [rad/s] (5 × the plant's largest initial rate per axis; ≥ 1e30 gave NaN).
+pub const MAX_MEKF_P0_RATE_RAD_S: f64 = 100.0;
+
 /// Everything the GNC is told before it runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GncParams {
@@ -219,6 +234,15 @@ fn positive(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     }
 }
 
+/// `x` in [lo, hi] (a NaN is not).
+fn within(variable: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Result<(), ParamError> {
+    if (lo..=hi).contains(&x) {
+        Ok(())
+    } else {
+        Err(err(variable, format!("is {x:e} {unit}; allowed: {lo:e} to {hi:e} {unit}")))
+    }
+}
+
 fn non_negative(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     if x.is_finite() && x >= 0.0 {
         Ok(())
@@ -267,11 +291,25 @@ impl GncParams {
         self.check_estimation()
     }
 
-    /// `J`: finite, symmetric, positive definite.
+    /// `J`: finite, every element within ±[`MAX_INERTIA_KG_M2`], symmetric, positive definite.
+    /// Overflow-safe: the bound comes before any product of elements (the eigenvalues of
+    /// elements ≤ 1e10 are finite).
     fn check_inertia(&self) -> Result<(), ParamError> {
         let j = &self.inertia_b_kg_m2;
         if j.iter().any(|x| !x.is_finite()) {
             return Err(err("J", format!("has a non-finite element: {j:?}; allowed: finite")));
+        }
+        if let Some(k) = j.iter().position(|x| x.abs() > MAX_INERTIA_KG_M2) {
+            let (r, c) = (k % 3, k / 3);
+            return Err(err(
+                "J",
+                format!(
+                    "J[{},{}] is {:e} kg m²; allowed: |element| ≤ {MAX_INERTIA_KG_M2:e} kg m²",
+                    r + 1,
+                    c + 1,
+                    j[(r, c)]
+                ),
+            ));
         }
         let asym = (j - j.transpose()).abs().max();
         if asym > 1e-9 * j.abs().max().max(1e-300) {
@@ -386,6 +424,7 @@ impl GncParams {
             if !g.is_finite() {
                 return Err(err(name, format!("is {g:e} nT; allowed: finite")));
             }
+            within(name, g, -MAX_FIELD_COEFFICIENT_NT, MAX_FIELD_COEFFICIENT_NT, "nT")?;
         }
         if self.onboard_field().is_none() {
             return Err(err(
@@ -401,7 +440,9 @@ impl GncParams {
         positive("st_sigma", self.st_sigma_rad, "rad")?;
         positive("mag_sigma", self.mag_sigma_t, "T")?;
         positive("mekf_q_att", self.mekf_q_att_rad2_s, "rad²/s")?;
+        within("mekf_q_att", self.mekf_q_att_rad2_s, 0.0, MAX_MEKF_Q, "rad²/s")?;
         positive("mekf_q_rate", self.mekf_q_rate_rad2_s3, "rad²/s³")?;
+        within("mekf_q_rate", self.mekf_q_rate_rad2_s3, 0.0, MAX_MEKF_Q, "rad²/s³")?;
         non_negative("mekf_inertia_sigma", self.mekf_inertia_sigma, "")?;
         if self.mekf_inertia_sigma > 1.0 {
             return Err(err(
@@ -410,7 +451,9 @@ impl GncParams {
             ));
         }
         positive("mekf_p0_att", self.mekf_p0_att_rad, "rad")?;
+        within("mekf_p0_att", self.mekf_p0_att_rad, 0.0, MAX_MEKF_P0_ATT_RAD, "rad")?;
         positive("mekf_p0_rate", self.mekf_p0_rate_rad_s, "rad/s")?;
+        within("mekf_p0_rate", self.mekf_p0_rate_rad_s, 0.0, MAX_MEKF_P0_RATE_RAD_S, "rad/s")?;
         positive("mekf_converged_att", self.mekf_converged_att_rad, "rad")?;
         positive("mekf_converged_rate", self.mekf_converged_rate_rad_s, "rad/s")?;
         positive("mekf_reinit_angle", self.mekf_reinit_angle_rad, "rad")
@@ -503,5 +546,30 @@ mod tests {
         for v in [0.0, 1.0] {
             assert!(GncParams { mekf_inertia_sigma: v, ..Default::default() }.validate().is_ok());
         }
+    }
+
+    /// Issue 15: values the old checks let through (NaN estimates later), refused with their
+    /// name; J = ±DBL_MAX without an overflow in the check.
+    #[test]
+    fn implausible_values_are_refused_overflow_safe() {
+        for x in [f64::MAX, -f64::MAX, 1e15, 1.1e10] {
+            let mut p = GncParams::default();
+            p.inertia_b_kg_m2[(1, 1)] = x;
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.variable, "J", "{x}");
+            assert!(e.message.contains("J[2,2]") && e.message.contains("1e10"), "{e}");
+        }
+        for (p, var) in [
+            (GncParams { mekf_q_rate_rad2_s3: 1e15, ..Default::default() }, "mekf_q_rate"),
+            (GncParams { mekf_q_att_rad2_s: 1e15, ..Default::default() }, "mekf_q_att"),
+            (GncParams { mekf_p0_att_rad: 1e30, ..Default::default() }, "mekf_p0_att"),
+            (GncParams { mekf_p0_rate_rad_s: 1e30, ..Default::default() }, "mekf_p0_rate"),
+            (GncParams { field_g11_nt: 1e15, ..Default::default() }, "field_g11"),
+        ] {
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.variable, var, "{e}");
+        }
+        let p = GncParams { inertia_b_kg_m2: Matrix3::from_diagonal(&Vector3::repeat(1e10)), ..Default::default() };
+        p.validate().unwrap();
     }
 }

@@ -20,6 +20,24 @@ pub const INERTIA_TRIANGLE_TOL: f64 = 1e-12;
 /// orthonormalised to machine precision before it is used.
 pub const A0_ORTHONORMALITY_TOL: f64 = 1e-9;
 
+// Plausibility bounds (issue 15), the same as the `min`/`max` of the variable table
+// (adcs_plant_model): far beyond any spacecraft, far below what would overflow the numerics.
+/// Largest |element| of `J` [kg m²]: 100 × the ISS; the eigenvalue checks stay finite.
+pub const MAX_INERTIA_KG_M2: f64 = 1e10;
+/// Largest |ω₀| per axis [rad/s] (190 rpm, beyond any tip-off or spin-stabilised craft).
+pub const MAX_OMEGA0_RAD_S: f64 = 20.0;
+/// Largest ‖ω₀‖ · `h_max_internal` [rad]: the turn of one RK4 step. RK4 is stable up to
+/// 2√2 rad per step on a pure rotation (50 rad/s at 0.1 s: NaN after three steps); 1 rad
+/// keeps a margin of almost 3.
+pub const MAX_TURN_PER_INTERNAL_STEP_RAD: f64 = 1.0;
+/// Largest |m_res_B| per axis [A m²].
+pub const MAX_RESIDUAL_DIPOLE_AM2: f64 = 1e3;
+/// Largest |field_g10|, |field_g11|, |field_h11| [nT] (30 × the Earth's g10).
+pub const MAX_FIELD_COEFFICIENT_NT: f64 = 1e6;
+/// `h_max_internal` [s]: at least 1e-6 s (the work cap of one step, 1e6 internal steps, then
+/// allows a communication step of 1 s), at most 100 s.
+pub const H_MAX_INTERNAL_RANGE_S: (f64, f64) = (1e-6, 100.0);
+
 /// Classical orbital elements at t = 0 (inertial frame N).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OrbitElements {
@@ -176,6 +194,25 @@ fn check_finite(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     }
 }
 
+/// Refuses `x` outside [lo, hi] (NaN included), naming the variable, the value and the range.
+fn check_range(variable: &str, x: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), ParamError> {
+    if (lo..=hi).contains(&x) {
+        Ok(())
+    } else {
+        Err(ParamError::new(
+            variable,
+            format!("{variable} = {x:e} {unit} refused: allowed range is [{lo:e}, {hi:e}] {unit}"),
+        ))
+    }
+}
+
+fn check_range_vec(variable: &str, v: &Vector3<f64>, max_abs: f64, unit: &str) -> Result<(), ParamError> {
+    for (k, x) in v.iter().enumerate() {
+        check_range(&format!("{variable}[{}]", k + 1), *x, (-max_abs, max_abs), unit)?;
+    }
+    Ok(())
+}
+
 fn check_positive(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> {
     if x.is_finite() && x > 0.0 {
         Ok(())
@@ -184,10 +221,20 @@ fn check_positive(variable: &str, x: f64, unit: &str) -> Result<(), ParamError> 
     }
 }
 
-/// Refuses an inertia that is not a rigid body's: non-finite, asymmetric, not positive
-/// definite, or whose principal moments break the triangle inequality.
+/// Refuses an inertia that is not a rigid body's: non-finite, an element beyond
+/// ±[`MAX_INERTIA_KG_M2`], asymmetric, not positive definite, or whose principal moments break
+/// the triangle inequality. Overflow-safe: the bound is checked before any product of
+/// elements (the eigenvalues of a matrix of elements ≤ 1e10 are finite; ±DBL_MAX made them
+/// NaN, which every comparison let through).
 pub fn validate_inertia(j: &Matrix3<f64>) -> Result<(), ParamError> {
     check_finite_mat("J", j, " kg m²")?;
+    for i in 0..3 {
+        for k in 0..3 {
+            let r = (-MAX_INERTIA_KG_M2, MAX_INERTIA_KG_M2);
+            check_range(&format!("J[{},{}]", i + 1, k + 1), j[(i, k)], r, "kg m²")
+                .map_err(|e| ParamError::new("J", e.message))?;
+        }
+    }
     let scale = j.amax();
     for (r, c) in [(0, 1), (0, 2), (1, 2)] {
         if (j[(r, c)] - j[(c, r)]).abs() > INERTIA_SYMMETRY_TOL * scale {
@@ -328,12 +375,18 @@ impl PlantParams {
         validate_inertia(&self.inertia_b_kg_m2)?;
         validate_orbit(&self.orbit)?;
         check_finite_vec("omega0_BN_B", &self.omega0_bn_b_rad_s, "rad/s")?;
+        check_range_vec("omega0_BN_B", &self.omega0_bn_b_rad_s, MAX_OMEGA0_RAD_S, "rad/s")?;
         validate_attitude(&self.a0_bn)?;
         check_finite_vec("m_res_B", &self.m_res_b_am2, "A m²")?;
+        check_range_vec("m_res_B", &self.m_res_b_am2, MAX_RESIDUAL_DIPOLE_AM2, "A m²")?;
 
+        let field = (-MAX_FIELD_COEFFICIENT_NT, MAX_FIELD_COEFFICIENT_NT);
         check_finite("field_g10", self.field_g10_nt, "nT")?;
         check_finite("field_g11", self.field_g11_nt, "nT")?;
         check_finite("field_h11", self.field_h11_nt, "nT")?;
+        check_range("field_g10", self.field_g10_nt, field, "nT")?;
+        check_range("field_g11", self.field_g11_nt, field, "nT")?;
+        check_range("field_h11", self.field_h11_nt, field, "nT")?;
         if self.field_g10_nt == 0.0 && self.field_g11_nt == 0.0 && self.field_h11_nt == 0.0 {
             return Err(ParamError::new(
                 "field_g10",
@@ -349,6 +402,23 @@ impl PlantParams {
         check_positive("rw_speed_max", self.rw_speed_max_rad_s, "rad/s")?;
         check_positive("rw_inertia", self.rw_inertia_kg_m2, "kg m²")?;
         check_positive("h_max_internal", self.h_max_internal_s, "s")?;
+        check_range("h_max_internal", self.h_max_internal_s, H_MAX_INTERNAL_RANGE_S, "s")?;
+        let turn = self.omega0_bn_b_rad_s.norm() * self.h_max_internal_s;
+        if turn > MAX_TURN_PER_INTERNAL_STEP_RAD {
+            return Err(ParamError::new(
+                "omega0_BN_B",
+                format!(
+                    "omega0_BN_B = [{}, {}, {}] rad/s refused: |omega0| = {:e} rad/s turns the body by {turn:e} rad \
+                     in one internal step of h_max_internal = {:e} s; allowed: |omega0| · h_max_internal ≤ \
+                     {MAX_TURN_PER_INTERNAL_STEP_RAD} rad (give a smaller h_max_internal)",
+                    self.omega0_bn_b_rad_s.x,
+                    self.omega0_bn_b_rad_s.y,
+                    self.omega0_bn_b_rad_s.z,
+                    self.omega0_bn_b_rad_s.norm(),
+                    self.h_max_internal_s
+                ),
+            ));
+        }
 
         check_finite("h_rw0", self.h_rw0_nms, "N m s")?;
         let h_limit = self.rw_h_limit_nms();
@@ -525,6 +595,54 @@ mod tests {
         p.h_rw0_nms = -18.0; // above the 4000 rpm limit 17.99923
         assert_eq!(refused(&p).variable, "h_rw0");
         p.h_rw0_nms = -17.99;
+        p.validate().unwrap();
+    }
+
+    /// Issue 15: values the old checks let through, each refused with its variable and range.
+    #[test]
+    fn implausible_values_are_refused_overflow_safe() {
+        for x in [f64::MAX, -f64::MAX, 1e300, 1.1e10] {
+            let mut p = PlantParams::default();
+            p.inertia_b_kg_m2[(0, 0)] = x;
+            let e = refused(&p);
+            assert_eq!(e.variable, "J", "{x}");
+            assert!(e.message.contains("J[1,1]") && e.message.contains("allowed range"), "{e}");
+        }
+        let mut p = PlantParams::default();
+        p.omega0_bn_b_rad_s.y = 50.0;
+        let e = refused(&p);
+        assert_eq!(e.variable, "omega0_BN_B[2]");
+        assert!(e.message.contains("5e1") && e.message.contains("[-2e1, 2e1]"), "{e}");
+        // 15 rad/s is within the per-axis bound but turns 1.5 rad per internal step of 0.1 s
+        let mut p = PlantParams::default();
+        p.omega0_bn_b_rad_s = Vector3::new(0.0, 15.0, 0.0);
+        let e = refused(&p);
+        assert_eq!(e.variable, "omega0_BN_B");
+        assert!(e.message.contains("h_max_internal") && e.message.contains("1.5e0 rad"), "{e}");
+        p.h_max_internal_s = 0.05;
+        p.validate().unwrap();
+        let mut p = PlantParams::default();
+        p.m_res_b_am2.x = 1e10;
+        assert_eq!(refused(&p).variable, "m_res_B[1]");
+        for name in ["field_g10", "field_g11", "field_h11"] {
+            let mut p = PlantParams::default();
+            match name {
+                "field_g10" => p.field_g10_nt = -1e15,
+                "field_g11" => p.field_g11_nt = 1e15,
+                _ => p.field_h11_nt = 1e15,
+            }
+            assert_eq!(refused(&p).variable, name);
+        }
+        let mut p = PlantParams::default();
+        p.h_max_internal_s = 1e-9;
+        let e = refused(&p);
+        assert_eq!(e.variable, "h_max_internal");
+        assert!(e.message.contains("[1e-6, 1e2]"), "{e}");
+        // the largest values of the bounds are accepted
+        let mut p = PlantParams::default();
+        p.inertia_b_kg_m2 = Matrix3::from_diagonal(&Vector3::new(1e10, 1e10, 1e10));
+        p.m_res_b_am2 = Vector3::repeat(1e3);
+        p.field_g10_nt = -1e6;
         p.validate().unwrap();
     }
 

@@ -20,6 +20,18 @@ use serde::{Deserialize, Serialize};
 pub const MAX_NONORTHOGONALITY_RAD: f64 = 0.1;
 /// Largest |value| of a scale-factor error, asymmetry or non-linearity coefficient.
 pub const MAX_SCALE_ERROR: f64 = 0.5;
+// Plausibility bounds (issue 15), the same as the `min`/`max` of the variable table
+// (adcs_sensors_model): far beyond any magnetometer, far below what overflows.
+/// Largest white-noise density [T/√Hz] (2000 × the datasheet's 500 pT/√Hz).
+pub const MAX_NOISE_DENSITY_T_RT_HZ: f64 = 1e-6;
+/// Smallest non-zero quantisation step [T]: b/step stays finite (5e-324 gave ±inf).
+pub const MIN_RESOLUTION_T: f64 = 1e-12;
+/// Range of `mag_range` [T]: 100 nT to 10 mT; (b/range)² of the non-linearity stays finite.
+pub const RANGE_BOUNDS_T: (f64, f64) = (1e-7, 1e-2);
+/// Largest bias random-walk coefficient [T/√s] (5e4 × the default; DBL_MAX gave NaN).
+pub const MAX_BIAS_RANDOM_WALK_T_RT_S: f64 = 1e-6;
+/// Largest pink-noise coefficient [T] (1e4 × the default; DBL_MAX gave NaN at once).
+pub const MAX_PINK_NOISE_T: f64 = 1e-6;
 
 /// Magnetometer parameters, SI. The ICD name of each is in its doc comment.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -125,17 +137,23 @@ impl MagParams {
             "finite, 1e-6 s ≤ period ≤ 1e6 s",
         )?;
         check(
-            self.noise_density_t_rt_hz.is_finite() && self.noise_density_t_rt_hz >= 0.0,
+            (0.0..=MAX_NOISE_DENSITY_T_RT_HZ).contains(&self.noise_density_t_rt_hz),
             "mag_noise_density",
             self.noise_density_t_rt_hz,
-            "finite, ≥ 0 T/√Hz",
+            &format!("finite, 0 ≤ density ≤ {MAX_NOISE_DENSITY_T_RT_HZ:e} T/√Hz"),
         )?;
-        check(self.range_t.is_finite() && self.range_t > 0.0, "mag_range", self.range_t, "finite, > 0 T")?;
+        let (range_lo, range_hi) = RANGE_BOUNDS_T;
         check(
-            self.resolution_t.is_finite() && self.resolution_t >= 0.0 && self.resolution_t < self.range_t,
+            (range_lo..=range_hi).contains(&self.range_t),
+            "mag_range",
+            self.range_t,
+            &format!("finite, {range_lo:e} T ≤ range ≤ {range_hi:e} T"),
+        )?;
+        check(
+            (self.resolution_t == 0.0 || self.resolution_t >= MIN_RESOLUTION_T) && self.resolution_t < self.range_t,
             "mag_resolution",
             self.resolution_t,
-            &format!("finite, 0 (off) ≤ resolution < mag_range = {} T", self.range_t),
+            &format!("0 (off), or {MIN_RESOLUTION_T:e} T ≤ resolution < mag_range = {} T", self.range_t),
         )?;
         check3(&self.misalignment_rad, "mag_misalignment", std::f64::consts::PI, " rad")?;
         check3(&self.nonorthogonality_rad, "mag_nonorthogonality", MAX_NONORTHOGONALITY_RAD, " rad")?;
@@ -144,16 +162,16 @@ impl MagParams {
         check3(&self.scale_nonlinearity, "mag_scale_nonlinearity", MAX_SCALE_ERROR, "")?;
         check3(&self.bias0_t, "mag_bias0", self.range_t, " T (mag_range)")?;
         check(
-            self.bias_random_walk_t_rt_s.is_finite() && self.bias_random_walk_t_rt_s >= 0.0,
+            (0.0..=MAX_BIAS_RANDOM_WALK_T_RT_S).contains(&self.bias_random_walk_t_rt_s),
             "mag_bias_random_walk",
             self.bias_random_walk_t_rt_s,
-            "finite, ≥ 0 T/√s",
+            &format!("finite, 0 ≤ q ≤ {MAX_BIAS_RANDOM_WALK_T_RT_S:e} T/√s"),
         )?;
         check(
-            self.pink_noise_t.is_finite() && self.pink_noise_t >= 0.0,
+            (0.0..=MAX_PINK_NOISE_T).contains(&self.pink_noise_t),
             "mag_pink_noise",
             self.pink_noise_t,
-            "finite, ≥ 0 T",
+            &format!("finite, 0 ≤ h ≤ {MAX_PINK_NOISE_T:e} T"),
         )?;
         Ok(())
     }
@@ -581,5 +599,18 @@ mod tests {
         assert_eq!(e.variable, "mag_resolution");
         assert!(MagParams::default().validate().is_ok());
         assert!(MagParams::ideal().validate().is_ok());
+        // issue 15: values that gave ±inf or NaN outputs
+        let e = MagParams { resolution_t: 5e-324, ..MagParams::default() }.validate().unwrap_err();
+        assert_eq!(e.variable, "mag_resolution");
+        assert!(e.to_string().contains("1e-12 T ≤ resolution"), "{e}");
+        assert!(MagParams { resolution_t: 1e-12, ..MagParams::default() }.validate().is_ok());
+        let e = MagParams { pink_noise_t: f64::MAX, ..MagParams::default() }.validate().unwrap_err();
+        assert_eq!(e.variable, "mag_pink_noise");
+        let e = MagParams { bias_random_walk_t_rt_s: f64::MAX, ..MagParams::default() }.validate().unwrap_err();
+        assert_eq!(e.variable, "mag_bias_random_walk");
+        let e = MagParams { noise_density_t_rt_hz: 1e-3, ..MagParams::default() }.validate().unwrap_err();
+        assert_eq!(e.variable, "mag_noise_density");
+        let e = MagParams { range_t: 1e-300, resolution_t: 0.0, ..MagParams::default() }.validate().unwrap_err();
+        assert_eq!(e.variable, "mag_range");
     }
 }

@@ -65,8 +65,12 @@ impl StarTrackerParams {
         if !(p.sigma_rad.is_finite() && p.sigma_rad >= 0.0 && p.sigma_rad <= MAX_SIGMA_RAD) {
             return fail("st_sigma", p.sigma_rad, &format!("finite, 0 ≤ σ ≤ {MAX_SIGMA_RAD} rad"));
         }
-        if !p.vmag_limit.is_finite() {
-            return fail("st_vmag_limit", p.vmag_limit, "finite");
+        if !(-30.0..=30.0).contains(&p.vmag_limit) {
+            return fail(
+                "st_vmag_limit",
+                p.vmag_limit,
+                "finite, -30 ≤ V ≤ 30 (brighter than the Sun to far fainter than the catalogue)",
+            );
         }
         for i in 0..3 {
             let v = p.misalignment_rad[i];

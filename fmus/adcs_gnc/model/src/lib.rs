@@ -5,6 +5,9 @@
 //! none, so that other crates can link the model (e.g. fill `GncParams` from named values with
 //! `adcs_fmi2::params_from_named::<GncFmu>`).
 
+// The table's min/max are literals (the macro takes no constants): π is written 3.141592653589793.
+#![allow(clippy::approx_constant)]
+
 use adcs_core::field::FieldModel;
 use adcs_fmi2::prelude::*;
 use adcs_gnc::{Gnc, GncOutputs, GncParams, Measurements};
@@ -17,20 +20,21 @@ variables! {
     outputs o: &GncOutputs;
 
     // inputs
-    mag_b: RealVec<3> = "mag_b", Input(start [2.0e-5, -1.0e-5, 3.0e-5]) unit "T" display "nT",
-        "Measured magnetic field, body axes";
+    mag_b: RealVec<3> = "mag_b", Input(start [2.0e-5, -1.0e-5, 3.0e-5]) unit "T" display "nT"
+        min -1e3 max 1e3, "Measured magnetic field, body axes (|value| <= 1e3 T keeps |b|^2 finite; the GNC gates implausible fields)";
     mag_valid: Bool = "mag_valid", Input(start false), "A magnetometer sample is present";
     mag_seq: Int = "mag_seq", Input(start 0),
         "Magnetometer sample counter from the sensors (0: not connected, new samples are told by a change of mag_b)";
     st_n: Int = "st_n", Input(start 0) min 0 max 4, "Number of valid stars, 0..4";
-    st_s: RealMat<4, 3> = "st_s", Input(start [[0.0; 3]; 4]) unit "1",
-        "Measured star directions, body axes (row k = star k)";
-    st_v: RealMat<4, 3> = "st_v", Input(start [[0.0; 3]; 4]) unit "1",
-        "Catalogue directions of the same stars, inertial axes";
+    st_s: RealMat<4, 3> = "st_s", Input(start [[0.0; 3]; 4]) unit "1" min -1e3 max 1e3,
+        "Measured star directions, body axes (row k = star k; unit vectors, the bound only keeps products finite)";
+    st_v: RealMat<4, 3> = "st_v", Input(start [[0.0; 3]; 4]) unit "1" min -1e3 max 1e3,
+        "Catalogue directions of the same stars, inertial axes (unit vectors, the bound only keeps products finite)";
     st_seq: Int = "st_seq", Input(start 0),
         "Star tracker update counter from the sensors (0: not connected, new sets are told by a change of st_s)";
-    h_rw: Real = "h_rw", Input(start 0.0) unit "N.m.s", "Wheel momentum from the tachometer";
-    r_n: RealVec<3> = "r_N", Input(start [p.orbit_a_m, 0.0, 0.0]) unit "m" display "km",
+    h_rw: Real = "h_rw", Input(start 0.0) unit "N.m.s" min -1e7 max 1e7,
+        "Wheel momentum from the tachometer (|value| <= 1e7 N.m.s, 1e3 x the largest rw_h_max)";
+    r_n: RealVec<3> = "r_N", Input(start [p.orbit_a_m, 0.0, 0.0]) unit "m" display "km" min -1e10 max 1e10,
         "Known position, inertial axes (ideal orbit knowledge)";
 
     // outputs
@@ -56,91 +60,95 @@ variables! {
         "POINTING is dumping the momentum of body + wheel before the slew (see pointing_unload_h)";
 
     // parameters
-    j: RealMat<3, 3> = "J", Parameter(p.inertia_b_kg_m2) unit "kg.m2", "Inertia known onboard, body axes";
-    a_bn_target: RealMat<3, 3> = "A_BN_target", Parameter(p.a_target_bn) unit "1", "Target attitude (inertial pointing)";
-    bdot_gain: Real = "bdot_gain", Parameter(p.bdot_gain_nms) unit "N.m.s" min 0.0,
+    j: RealMat<3, 3> = "J", Parameter(p.inertia_b_kg_m2) unit "kg.m2" min -1e10 max 1e10,
+        "Inertia known onboard, body axes (|element| <= 1e10: 100 x the ISS, keeps the eigenvalue check finite)";
+    a_bn_target: RealMat<3, 3> = "A_BN_target", Parameter(p.a_target_bn) unit "1" min -1.1 max 1.1, "Target attitude (inertial pointing)";
+    bdot_gain: Real = "bdot_gain", Parameter(p.bdot_gain_nms) unit "N.m.s" min 0.0 max 1e10,
         "Gain k of m = -(k/|b|) d(b/|b|)/dt; 0 selects k = 4 pi/T_orb (1 + sin xi_m) J_min";
-    bdot_tau: Real = "bdot_tau", Parameter(p.bdot_tau_s) unit "s" min 0.0,
+    bdot_tau: Real = "bdot_tau", Parameter(p.bdot_tau_s) unit "s" min 0.0 max 1e4,
         "Time constant of the filtered derivative s/(tau s + 1)";
     bdot_rate_estimate: Bool = "bdot_rate_estimate", Parameter(p.bdot_rate_estimate),
         "Once the MEKF rate has converged the B-dot takes d(b/|b|)/dt = (b/|b|) x (J omega_est)/J_min, not the filtered derivative \
          (which also holds the field's own turn along the orbit); false = the filtered derivative throughout";
-    detumble_wheel_gain: Real = "detumble_wheel_gain", Parameter(p.detumble_wheel_gain_nms) unit "N.m.s/rad" min 0.0,
+    detumble_wheel_gain: Real = "detumble_wheel_gain", Parameter(p.detumble_wheel_gain_nms) unit "N.m.s/rad" min 0.0 max 1e10,
         "Wheel-assisted detumbling: in DETUMBLE the wheel torque is k_w omega_z,est (the body feels -k_w omega_z), \
          once the MEKF rate 3 sigma < mekf_converged_rate; 0 = wheel idle (plain B-dot)";
-    detumble_wheel_h_max: Real = "detumble_wheel_h_max", Parameter(p.detumble_wheel_h_max_nms) unit "N.m.s" min 0.0,
+    detumble_wheel_h_max: Real = "detumble_wheel_h_max", Parameter(p.detumble_wheel_h_max_nms) unit "N.m.s" min 0.0 max 1e4,
         "Momentum budget of the wheel assist in DETUMBLE: it never drives |h_rw| beyond this (<= rw_h_max)";
-    detumble_assist_h: RealVec<2> = "detumble_assist_h", Parameter(p.detumble_assist_h_nms) unit "N.m.s" min 0.0,
+    detumble_assist_h: RealVec<2> = "detumble_assist_h", Parameter(p.detumble_assist_h_nms) unit "N.m.s" min 0.0 max 1e12,
         "(H0, H1): the assist gets detumble_wheel_h_max * clamp((H - H0)/(H1 - H0), 0, 1) of the system momentum H at the first converged rate";
-    detumble_assist_t: RealVec<2> = "detumble_assist_t", Parameter(p.detumble_assist_t_s) unit "s" min 0.0,
+    detumble_assist_t: RealVec<2> = "detumble_assist_t", Parameter(p.detumble_assist_t_s) unit "s" min 0.0 max 1e9,
         "(t0, t1): a detumbling still going on after t0 gets at least detumble_wheel_h_max * clamp((tau - t0)/(t1 - t0), 0, 1) \
          of its duration tau (the momentum left is parked in the wheel so that POINTING starts)";
-    kp: RealVec<3> = "kp", Parameter(p.kp) unit "N.m/rad", "PD proportional gains";
-    kd: RealVec<3> = "kd", Parameter(p.kd) unit "N.m.s/rad", "PD derivative gains";
+    kp: RealVec<3> = "kp", Parameter(p.kp) unit "N.m/rad" max 1e10, "PD proportional gains (> 0)";
+    kd: RealVec<3> = "kd", Parameter(p.kd) unit "N.m.s/rad" max 1e10, "PD derivative gains (> 0)";
     pointing_rate_limit: RealVec<3> = "pointing_rate_limit", Parameter(p.pointing_rate_limit_rad_s)
-        unit "rad/s" display "deg/s", "Slew-rate limit of the PD for large errors";
-    slew_accel: RealVec<3> = "slew_accel", Parameter(p.slew_accel_rad_s2) unit "rad/s2",
+        unit "rad/s" display "deg/s" min 0.0 max 10.0, "Slew-rate limit of the PD for large errors";
+    slew_accel: RealVec<3> = "slew_accel", Parameter(p.slew_accel_rad_s2) unit "rad/s2" min 0.0 max 10.0,
         "Deceleration the slew plans with: the rate command stays below sqrt(2 a |theta|) per axis";
     ff_gravity_gradient: Bool = "ff_gravity_gradient", Parameter(p.ff_gravity_gradient),
         "Feed forward the modelled gravity-gradient torque in POINTING";
     ff_gyroscopic: Bool = "ff_gyroscopic", Parameter(p.ff_gyroscopic),
         "Feed forward the gyroscopic torque w x (J w + h z) in POINTING";
-    handover_rate: Real = "handover_rate", Parameter(p.handover_rate_rad_s) unit "rad/s" display "deg/s" min 0.0,
+    handover_rate: Real = "handover_rate", Parameter(p.handover_rate_rad_s) unit "rad/s" display "deg/s" min 0.0 max 10.0,
         "DETUMBLE -> POINTING threshold on the estimated rate";
-    handover_dwell: Real = "handover_dwell", Parameter(p.handover_dwell_s) unit "s" min 0.0,
+    handover_dwell: Real = "handover_dwell", Parameter(p.handover_dwell_s) unit "s" min 0.0 max 1e6,
         "Time the estimated rate must stay below handover_rate";
     pointing_exit_rate: Real = "pointing_exit_rate", Parameter(p.pointing_exit_rate_rad_s)
-        unit "rad/s" display "deg/s" min 0.0, "POINTING -> DETUMBLE fallback when the estimated rate exceeds it";
-    mtq_max: Real = "mtq_max", Parameter(p.mtq_max_am2) unit "A.m2" min 0.0, "Magnetorquer limit known onboard, per axis";
-    rw_torque_max: Real = "rw_torque_max", Parameter(p.rw_torque_max_nm) unit "N.m" display "mN.m" min 0.0,
+        unit "rad/s" display "deg/s" min 0.0 max 100.0, "POINTING -> DETUMBLE fallback when the estimated rate exceeds it";
+    mtq_max: Real = "mtq_max", Parameter(p.mtq_max_am2) unit "A.m2" min 0.0 max 1e3, "Magnetorquer limit known onboard, per axis";
+    rw_torque_max: Real = "rw_torque_max", Parameter(p.rw_torque_max_nm) unit "N.m" display "mN.m" min 0.0 max 1e3,
         "Wheel torque limit known onboard";
-    rw_h_max: Real = "rw_h_max", Parameter(p.rw_h_max_nms) unit "N.m.s" min 0.0, "Wheel momentum limit known onboard";
-    unload_gain: Real = "unload_gain", Parameter(p.unload_gain_1_s) unit "1/s" min 0.0,
+    rw_h_max: Real = "rw_h_max", Parameter(p.rw_h_max_nms) unit "N.m.s" min 0.0 max 1e4, "Wheel momentum limit known onboard";
+    unload_gain: Real = "unload_gain", Parameter(p.unload_gain_1_s) unit "1/s" min 0.0 max 1e3,
         "Magnetic unloading gain k_u of -k_u (h_rw - h_target)";
-    unload_h_target: Real = "unload_h_target", Parameter(p.unload_h_target_nms) unit "N.m.s",
+    unload_h_target: Real = "unload_h_target", Parameter(p.unload_h_target_nms) unit "N.m.s" min -5e3 max 5e3,
         "Wheel momentum the unloading drives to";
-    alloc_wheel_weight: Real = "alloc_wheel_weight", Parameter(p.alloc_wheel_weight) unit "1" min 0.0,
+    alloc_wheel_weight: Real = "alloc_wheel_weight", Parameter(p.alloc_wheel_weight) unit "1" min 0.0 max 1e9,
         "Weight of the unloading wish against an exact body torque in the allocation";
-    slew_angle: Real = "slew_angle", Parameter(p.slew_angle_rad) unit "rad" display "deg" min 0.0,
+    slew_angle: Real = "slew_angle", Parameter(p.slew_angle_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
         "POINTING slews (allocation weight alloc_slew_weight) from an attitude error above this until it is below half of it";
-    alloc_slew_weight: Real = "alloc_slew_weight", Parameter(p.alloc_slew_weight) unit "1" min 0.0,
+    alloc_slew_weight: Real = "alloc_slew_weight", Parameter(p.alloc_slew_weight) unit "1" min 0.0 max 1e9,
         "Allocation weight of the unloading wish during the slew (above alloc_wheel_weight: the wheel gathers less momentum)";
-    slew_gyro_torque: Real = "slew_gyro_torque", Parameter(p.slew_gyro_torque_nm) unit "N.m" min 0.0,
+    slew_gyro_torque: Real = "slew_gyro_torque", Parameter(p.slew_gyro_torque_nm) unit "N.m" min 0.0 max 1e3,
         "Gyroscopic torque |h_rw| w_xy the slew may ask of the magnetorquers: the X/Y rate command stays below this / |h_rw| (0: off)";
-    pointing_unload_h: Real = "pointing_unload_h", Parameter(p.pointing_unload_h_nms) unit "N.m.s" min 0.0,
+    pointing_unload_h: Real = "pointing_unload_h", Parameter(p.pointing_unload_h_nms) unit "N.m.s" min 0.0 max 1e12,
         "If |h_rw - unload_h_target| exceeds this at the handover, POINTING first dumps the momentum of body + wheel \
          (cross-product law, gain unload_gain) and slews once it is below this; >= rw_h_max disables";
-    orbit_a: Real = "orbit_a", Parameter(p.orbit_a_m) unit "m" display "km" min 0.0,
+    orbit_a: Real = "orbit_a", Parameter(p.orbit_a_m) unit "m" display "km" min 6378137.0 max 1e9,
         "Semi-major axis known onboard (B-dot sizing formula)";
-    orbit_i: Real = "orbit_i", Parameter(p.orbit_i_rad) unit "rad" display "deg",
+    orbit_i: Real = "orbit_i", Parameter(p.orbit_i_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
         "Inclination known onboard (B-dot sizing formula)";
     field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 1,
         "Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth";
-    field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT", "Onboard dipole coefficient g10";
-    field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT", "Onboard dipole coefficient g11";
-    field_h11: Real = "field_h11", Parameter(p.field_h11_nt) unit "nT", "Onboard dipole coefficient h11";
-    st_sigma: Real = "st_sigma", Parameter(p.st_sigma_rad) unit "rad" display "arcsec" min 0.0,
+    field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT" min -1e6 max 1e6,
+        "Onboard dipole coefficient g10 (|value| <= 1e6 nT, 30 x the Earth's)";
+    field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT" min -1e6 max 1e6,
+        "Onboard dipole coefficient g11 (|value| <= 1e6 nT, 30 x the Earth's)";
+    field_h11: Real = "field_h11", Parameter(p.field_h11_nt) unit "nT" min -1e6 max 1e6,
+        "Onboard dipole coefficient h11 (|value| <= 1e6 nT, 30 x the Earth's)";
+    st_sigma: Real = "st_sigma", Parameter(p.st_sigma_rad) unit "rad" display "arcsec" min 0.0 max 0.1,
         "Per-star 1 sigma noise assumed by the q-method and the MEKF";
-    mag_sigma: Real = "mag_sigma", Parameter(p.mag_sigma_t) unit "T" display "nT" min 0.0,
+    mag_sigma: Real = "mag_sigma", Parameter(p.mag_sigma_t) unit "T" display "nT" min 0.0 max 1e-2,
         "1 sigma magnetometer error per axis assumed by the MEKF (noise, bias, misalignment, model error)";
     mekf_use_mag: Bool = "mekf_use_mag", Parameter(p.mekf_use_mag), "The MEKF takes magnetometer updates";
-    mekf_q_att: Real = "mekf_q_att", Parameter(p.mekf_q_att_rad2_s) unit "1" min 0.0,
-        "MEKF attitude random-walk spectral density [rad^2/s]";
-    mekf_q_rate: Real = "mekf_q_rate", Parameter(p.mekf_q_rate_rad2_s3) unit "1" min 0.0,
-        "MEKF unmodelled angular-acceleration spectral density [rad^2/s^3]";
-    mekf_p0_att: Real = "mekf_p0_att", Parameter(p.mekf_p0_att_rad) unit "rad" display "deg" min 0.0,
-        "MEKF initial 1 sigma attitude error per axis";
-    mekf_p0_rate: Real = "mekf_p0_rate", Parameter(p.mekf_p0_rate_rad_s) unit "rad/s" display "deg/s" min 0.0,
-        "MEKF initial 1 sigma rate error per axis";
+    mekf_q_att: Real = "mekf_q_att", Parameter(p.mekf_q_att_rad2_s) unit "1" min 0.0 max 1.0,
+        "MEKF attitude random-walk spectral density [rad^2/s] (> 0, <= 1: a radian per root second, 1e14 x the default)";
+    mekf_q_rate: Real = "mekf_q_rate", Parameter(p.mekf_q_rate_rad2_s3) unit "1" min 0.0 max 1.0,
+        "MEKF unmodelled angular-acceleration spectral density [rad^2/s^3] (> 0, <= 1, 1e13 x the default; 1e15 gave NaN)";
+    mekf_p0_att: Real = "mekf_p0_att", Parameter(p.mekf_p0_att_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
+        "MEKF initial 1 sigma attitude error per axis (> 0, <= pi)";
+    mekf_p0_rate: Real = "mekf_p0_rate", Parameter(p.mekf_p0_rate_rad_s) unit "rad/s" display "deg/s" min 0.0 max 100.0,
+        "MEKF initial 1 sigma rate error per axis (> 0, <= 100 rad/s, 5 x the plant's largest initial rate)";
     mekf_gravity_gradient: Bool = "mekf_gravity_gradient", Parameter(p.mekf_gravity_gradient),
         "Include the gravity-gradient torque in the MEKF model";
     mekf_inertia_sigma: Real = "mekf_inertia_sigma", Parameter(p.mekf_inertia_sigma) unit "1" min 0.0 max 1.0,
         "Relative 1 sigma of the inertia the MEKF knows: adds (sigma |omega|^2)^2 * 0.2 s to mekf_q_rate (the acceleration error of a wrong inertia)";
-    mekf_converged_att: Real = "mekf_converged_att", Parameter(p.mekf_converged_att_rad) unit "rad" display "deg" min 0.0,
+    mekf_converged_att: Real = "mekf_converged_att", Parameter(p.mekf_converged_att_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
         "Handover needs the MEKF 3 sigma attitude below this";
     mekf_converged_rate: Real = "mekf_converged_rate", Parameter(p.mekf_converged_rate_rad_s)
-        unit "rad/s" display "deg/s" min 0.0, "Handover needs the MEKF 3 sigma rate below this";
-    mekf_reinit_angle: Real = "mekf_reinit_angle", Parameter(p.mekf_reinit_angle_rad) unit "rad" display "deg" min 0.0,
+        unit "rad/s" display "deg/s" min 0.0 max 100.0, "Handover needs the MEKF 3 sigma rate below this";
+    mekf_reinit_angle: Real = "mekf_reinit_angle", Parameter(p.mekf_reinit_angle_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
         "Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets";
 }
 

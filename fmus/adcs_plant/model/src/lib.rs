@@ -4,6 +4,9 @@
 //! has none, so that other crates can link the model (e.g. fill `PlantParams` from named values
 //! with `adcs_fmi2::params_from_named::<PlantFmu>`).
 
+// The table's min/max are literals (the macro takes no constants): π is written 3.141592653589793.
+#![allow(clippy::approx_constant)]
+
 use adcs_core::field::FieldModel;
 use adcs_fmi2::prelude::*;
 use adcs_plant::{Plant, PlantCommand, PlantOutputs, PlantParams};
@@ -14,9 +17,11 @@ variables! {
     params p: PlantParams;
     outputs o: &PlantOutputs;
 
-    m_cmd: RealVec<3> = "m_cmd", Input(start [0.0; 3]) unit "A.m2", "Commanded magnetorquer dipole, body axes";
-    rw_torque_cmd: Real = "rw_torque_cmd", Input(start 0.0) unit "N.m" display "mN.m",
-        "Commanded torque on the wheel about +Z_B (the body feels the opposite)";
+    m_cmd: RealVec<3> = "m_cmd", Input(start [0.0; 3]) unit "A.m2" min -1e8 max 1e8,
+        "Commanded magnetorquer dipole, body axes (saturated per axis to mtq_max, so any finite value is harmless; \
+         the bound only flags a wiring or unit error)";
+    rw_torque_cmd: Real = "rw_torque_cmd", Input(start 0.0) unit "N.m" display "mN.m" min -1e4 max 1e4,
+        "Commanded torque on the wheel about +Z_B (the body feels the opposite; clamped to rw_torque_max, the bound is 10 x its largest)";
 
     a_bn: RealMat<3, 3> = "A_BN", Output(o.a_bn) unit "1", "Attitude DCM, v_B = A_BN v_N";
     omega_bn_b: RealVec<3> = "omega_BN_B", Output(o.omega_bn_b_rad_s) unit "rad/s" display "deg/s",
@@ -36,37 +41,51 @@ variables! {
     h_n: RealVec<3> = "H_N", Output(o.h_total_n_nms) unit "N.m.s", "Total angular momentum (body + wheel), inertial axes";
     e_kin: Real = "E_kin", Output(o.e_kin_j) unit "J", "Rotational kinetic energy of body and wheel";
 
-    j: RealMat<3, 3> = "J", Parameter(p.inertia_b_kg_m2) unit "kg.m2",
-        "Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality";
-    orbit_a: Real = "orbit_a", Parameter(p.orbit.a_m) unit "m" display "km" min 0.0, "Semi-major axis";
+    j: RealMat<3, 3> = "J", Parameter(p.inertia_b_kg_m2) unit "kg.m2" min -1e10 max 1e10,
+        "Inertia in body axes; must be symmetric positive definite and satisfy the triangle inequality \
+         (|element| <= 1e10: 100 x the ISS, keeps the eigenvalue checks finite)";
+    orbit_a: Real = "orbit_a", Parameter(p.orbit.a_m) unit "m" display "km" min 6378137.0 max 1e9,
+        "Semi-major axis (above the Earth radius; at most 1e6 km, beyond the Moon)";
     orbit_e: Real = "orbit_e", Parameter(p.orbit.e) unit "1" min 0.0,
         "Eccentricity; refused if not in [0, 1) or if the perigee is below the Earth's surface";
-    orbit_i: Real = "orbit_i", Parameter(p.orbit.i_rad) unit "rad" display "deg", "Inclination";
-    orbit_raan: Real = "orbit_raan", Parameter(p.orbit.raan_rad) unit "rad" display "deg",
-        "Right ascension of the ascending node";
-    orbit_argp: Real = "orbit_argp", Parameter(p.orbit.argp_rad) unit "rad" display "deg", "Argument of perigee";
-    orbit_nu0: Real = "orbit_nu0", Parameter(p.orbit.nu0_rad) unit "rad" display "deg", "True anomaly at t = 0";
-    omega0_bn_b: RealVec<3> = "omega0_BN_B", Parameter(p.omega0_bn_b_rad_s) unit "rad/s" display "deg/s",
-        "Initial body rate, body axes";
-    a0_bn: RealMat<3, 3> = "A0_BN", Parameter(p.a0_bn) unit "1", "Initial attitude DCM; must be orthonormal with det +1";
-    h_rw0: Real = "h_rw0", Parameter(p.h_rw0_nms) unit "N.m.s", "Initial wheel momentum";
-    m_res_b: RealVec<3> = "m_res_B", Parameter(p.m_res_b_am2) unit "A.m2", "Residual spacecraft dipole, body axes";
+    orbit_i: Real = "orbit_i", Parameter(p.orbit.i_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
+        "Inclination, 0 to pi";
+    orbit_raan: Real = "orbit_raan", Parameter(p.orbit.raan_rad) unit "rad" display "deg" min -12.566370614359172 max 12.566370614359172,
+        "Right ascension of the ascending node (within two turns either way: catches degrees given as radians)";
+    orbit_argp: Real = "orbit_argp", Parameter(p.orbit.argp_rad) unit "rad" display "deg" min -12.566370614359172 max 12.566370614359172,
+        "Argument of perigee (within two turns either way)";
+    orbit_nu0: Real = "orbit_nu0", Parameter(p.orbit.nu0_rad) unit "rad" display "deg" min -12.566370614359172 max 12.566370614359172,
+        "True anomaly at t = 0 (within two turns either way)";
+    omega0_bn_b: RealVec<3> = "omega0_BN_B", Parameter(p.omega0_bn_b_rad_s) unit "rad/s" display "deg/s" min -20.0 max 20.0,
+        "Initial body rate, body axes (per axis <= 20 rad/s, 190 rpm; and |omega0| h_max_internal <= 1 rad, \
+         what one RK4 step follows)";
+    a0_bn: RealMat<3, 3> = "A0_BN", Parameter(p.a0_bn) unit "1" min -1.1 max 1.1,
+        "Initial attitude DCM; must be orthonormal with det +1";
+    h_rw0: Real = "h_rw0", Parameter(p.h_rw0_nms) unit "N.m.s" min -1e4 max 1e4, "Initial wheel momentum (within the wheel's limit)";
+    m_res_b: RealVec<3> = "m_res_B", Parameter(p.m_res_b_am2) unit "A.m2" min -1e3 max 1e3,
+        "Residual spacecraft dipole, body axes (<= 1e3 A.m2 per axis: beyond any spacecraft's magnetorquers)";
     field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 1,
         "0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth";
-    field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT", "Dipole Gauss coefficient g10 (IGRF-13, 2020)";
-    field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT", "Dipole Gauss coefficient g11 (IGRF-13, 2020)";
-    field_h11: Real = "field_h11", Parameter(p.field_h11_nt) unit "nT", "Dipole Gauss coefficient h11 (IGRF-13, 2020)";
+    field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT" min -1e6 max 1e6,
+        "Dipole Gauss coefficient g10 (IGRF-13, 2020; |value| <= 1e6 nT, 30 x the Earth's)";
+    field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT" min -1e6 max 1e6,
+        "Dipole Gauss coefficient g11 (IGRF-13, 2020; |value| <= 1e6 nT)";
+    field_h11: Real = "field_h11", Parameter(p.field_h11_nt) unit "nT" min -1e6 max 1e6,
+        "Dipole Gauss coefficient h11 (IGRF-13, 2020; |value| <= 1e6 nT)";
     gravity_gradient: Bool = "gravity_gradient", Parameter(p.gravity_gradient), "Gravity-gradient torque on";
     residual_dipole: Bool = "residual_dipole", Parameter(p.residual_dipole), "Residual-dipole torque on";
-    mtq_max: Real = "mtq_max", Parameter(p.mtq_max_am2) unit "A.m2" min 0.0, "Magnetorquer saturation, per axis";
-    rw_torque_max: Real = "rw_torque_max", Parameter(p.rw_torque_max_nm) unit "N.m" display "mN.m" min 0.0,
-        "Wheel torque limit";
-    rw_h_max: Real = "rw_h_max", Parameter(p.rw_h_max_nms) unit "N.m.s" min 0.0, "Wheel momentum limit";
-    rw_speed_max: Real = "rw_speed_max", Parameter(p.rw_speed_max_rad_s) unit "rad/s" display "rpm" min 0.0,
-        "Wheel speed limit";
-    rw_inertia: Real = "rw_inertia", Parameter(p.rw_inertia_kg_m2) unit "kg.m2" min 0.0, "Wheel inertia about its axis";
-    h_max_internal: Real = "h_max_internal", Parameter(p.h_max_internal_s) unit "s" min 0.0,
-        "Largest internal integration step";
+    mtq_max: Real = "mtq_max", Parameter(p.mtq_max_am2) unit "A.m2" min 0.0 max 1e3,
+        "Magnetorquer saturation, per axis (> 0; <= 1e3 A.m2, beyond any magnetorquer)";
+    rw_torque_max: Real = "rw_torque_max", Parameter(p.rw_torque_max_nm) unit "N.m" display "mN.m" min 0.0 max 1e3,
+        "Wheel torque limit (> 0; <= 1e3 N.m, a large CMG's)";
+    rw_h_max: Real = "rw_h_max", Parameter(p.rw_h_max_nms) unit "N.m.s" min 0.0 max 1e4,
+        "Wheel momentum limit (> 0; <= 1e4 N.m.s, twice an ISS CMG's)";
+    rw_speed_max: Real = "rw_speed_max", Parameter(p.rw_speed_max_rad_s) unit "rad/s" display "rpm" min 0.0 max 1e4,
+        "Wheel speed limit (> 0; <= 1e4 rad/s, 95 000 rpm)";
+    rw_inertia: Real = "rw_inertia", Parameter(p.rw_inertia_kg_m2) unit "kg.m2" min 0.0 max 1e3,
+        "Wheel inertia about its axis (> 0; <= 1e3 kg.m2)";
+    h_max_internal: Real = "h_max_internal", Parameter(p.h_max_internal_s) unit "s" min 1e-6 max 100.0,
+        "Largest internal integration step (>= 1e-6 s: a 1 s step then needs 1e6 RK4 steps, the most one step may take)";
 }
 
 /// `field_model`: the dipole of each code.
@@ -77,8 +96,11 @@ fn field_model(code: i32) -> Result<FieldModel, String> {
     choose(code, &FIELD_MODELS)
 }
 
-/// A step that needs more internal steps than this is refused rather than computed for minutes.
-const MAX_SUBSTEPS_PER_STEP: f64 = 1e8;
+/// A step that needs more internal steps than this is refused rather than computed for long:
+/// one internal step costs 0.4-0.55 us on the reference machine (2 shared cores), so a step at
+/// the cap takes about 0.5 s (issue 15: any one fmi2DoStep under ~1 s). With the smallest
+/// `h_max_internal`, 1e-6 s, a communication step of 1 s is the longest accepted.
+const MAX_SUBSTEPS_PER_STEP: f64 = 1e6;
 
 /// The unit: the physics exists once the parameters are known (after initialisation).
 pub struct PlantFmu {

@@ -5,6 +5,9 @@
 //! rlib has none, so that other crates can link the model (e.g. fill `SensorParams` from named
 //! values with `adcs_fmi2::params_from_named::<SensorsFmu>`).
 
+// The table's min/max are literals (the macro takes no constants): π is written 3.141592653589793.
+#![allow(clippy::approx_constant)]
+
 use adcs_fmi2::prelude::*;
 use adcs_sensors::{check_inputs, Catalogue, MagParams, Sensors, StarTrackerParams, CATALOGUE_RESOURCE_NAME};
 use nalgebra::{Matrix3, Vector3};
@@ -32,10 +35,10 @@ variables! {
     params p: SensorParams;
     outputs s: &Sensors;
 
-    a_bn: RealMat<3, 3> = "A_BN", Input(start Matrix3::identity()) unit "1",
-        "True attitude from the plant, v_B = A_BN v_N";
-    b_b: RealVec<3> = "b_B", Input(start B_B_DEFAULT_T) unit "T" display "nT",
-        "True geomagnetic field from the plant, body axes";
+    a_bn: RealMat<3, 3> = "A_BN", Input(start Matrix3::identity()) unit "1" min -1.1 max 1.1,
+        "True attitude from the plant, v_B = A_BN v_N (a rotation: |element| <= 1)";
+    b_b: RealVec<3> = "b_B", Input(start B_B_DEFAULT_T) unit "T" display "nT" min -1e-2 max 1e-2,
+        "True geomagnetic field from the plant, body axes (|value| <= 1e-2 T, 150 x the Earth's at its surface)";
 
     mag_b: RealVec<3> = "mag_b", Output(s.mag().b_b_t) unit "T" display "nT",
         "Measured magnetic field, body axes (held between samples)";
@@ -52,33 +55,36 @@ variables! {
 
     seed: Int = "seed", Parameter(p.seed via seed_streams, start 1),
         "Random seed; the same seed gives the same outputs bit for bit";
-    mag_period: Real = "mag_period", Parameter(p.mag.period_s) unit "s" min 0.0, "Magnetometer sample period";
+    mag_period: Real = "mag_period", Parameter(p.mag.period_s) unit "s" min 1e-6 max 1e6, "Magnetometer sample period";
     mag_noise_density: Real = "mag_noise_density", Parameter(p.mag.noise_density_t_rt_hz)
-        unit "T/rtHz" display "pT/rtHz" min 0.0, "White-noise density, one-sided";
-    mag_resolution: Real = "mag_resolution", Parameter(p.mag.resolution_t) unit "T" display "nT" min 0.0,
-        "Quantisation step (0: no quantisation)";
-    mag_range: Real = "mag_range", Parameter(p.mag.range_t) unit "T" display "nT" min 0.0,
-        "Per-axis saturation (full scale)";
-    mag_misalignment: RealVec<3> = "mag_misalignment", Parameter(p.mag.misalignment_rad) unit "rad" display "deg",
+        unit "T/rtHz" display "pT/rtHz" min 0.0 max 1e-6,
+        "White-noise density, one-sided (<= 1 uT/rtHz, 2000 x the datasheet's)";
+    mag_resolution: Real = "mag_resolution", Parameter(p.mag.resolution_t) unit "T" display "nT" min 0.0 max 1e-2,
+        "Quantisation step (0: no quantisation; otherwise >= 1e-12 T, so that b/step stays finite, and < mag_range)";
+    mag_range: Real = "mag_range", Parameter(p.mag.range_t) unit "T" display "nT" min 1e-7 max 1e-2,
+        "Per-axis saturation (full scale; 100 nT to 1e-2 T: the non-linearity term (b/range)^2 stays finite)";
+    mag_misalignment: RealVec<3> = "mag_misalignment", Parameter(p.mag.misalignment_rad) unit "rad" display "deg" min -3.141592653589793 max 3.141592653589793,
         "Sensor mounting misalignment, small rotation vector of the sensor frame relative to B";
     mag_nonorthogonality: RealVec<3> = "mag_nonorthogonality", Parameter(p.mag.nonorthogonality_rad)
-        unit "rad" display "deg", "Non-orthogonality angles of the axis pairs xy, yz, zx";
-    mag_scale: RealVec<3> = "mag_scale", Parameter(p.mag.scale) unit "1", "Scale-factor error per axis (gain 1 + s)";
-    mag_scale_asymmetry: RealVec<3> = "mag_scale_asymmetry", Parameter(p.mag.scale_asymmetry) unit "1",
+        unit "rad" display "deg" min -0.1 max 0.1, "Non-orthogonality angles of the axis pairs xy, yz, zx (small angles)";
+    mag_scale: RealVec<3> = "mag_scale", Parameter(p.mag.scale) unit "1" min -0.5 max 0.5, "Scale-factor error per axis (gain 1 + s)";
+    mag_scale_asymmetry: RealVec<3> = "mag_scale_asymmetry", Parameter(p.mag.scale_asymmetry) unit "1" min -0.5 max 0.5,
         "Scale-factor asymmetry per axis, (K+ - K-)/K";
-    mag_scale_nonlinearity: RealVec<3> = "mag_scale_nonlinearity", Parameter(p.mag.scale_nonlinearity) unit "1",
+    mag_scale_nonlinearity: RealVec<3> = "mag_scale_nonlinearity", Parameter(p.mag.scale_nonlinearity) unit "1" min -0.5 max 0.5,
         "Scale-factor non-linearity per axis, error at full scale as a fraction of full scale";
-    mag_bias0: RealVec<3> = "mag_bias0", Parameter(p.mag.bias0_t) unit "T" display "nT", "Initial bias per axis";
+    mag_bias0: RealVec<3> = "mag_bias0", Parameter(p.mag.bias0_t) unit "T" display "nT" min -1e-2 max 1e-2, "Initial bias per axis (|value| <= mag_range)";
     mag_bias_random_walk: Real = "mag_bias_random_walk", Parameter(p.mag.bias_random_walk_t_rt_s)
-        unit "T/rts" display "nT/rts" min 0.0, "Bias random-walk coefficient";
-    mag_pink_noise: Real = "mag_pink_noise", Parameter(p.mag.pink_noise_t) unit "T" display "nT" min 0.0,
-        "Pink (1/f) noise coefficient h, one-sided PSD h^2/f";
-    st_period: Real = "st_period", Parameter(p.st.period_s) unit "s" min 0.0, "Star tracker update period";
-    st_fov: Real = "st_fov", Parameter(p.st.fov_rad) unit "rad" display "deg" min 0.0, "Field of view, full cone angle";
-    st_sigma: Real = "st_sigma", Parameter(p.st.sigma_rad) unit "rad" display "arcsec" min 0.0,
-        "Per-star noise, 1 sigma per cross axis";
-    st_vmag_limit: Real = "st_vmag_limit", Parameter(p.st.vmag_limit) unit "mag", "Faintest star kept";
-    st_misalignment: RealVec<3> = "st_misalignment", Parameter(p.st.misalignment_rad) unit "rad" display "deg",
+        unit "T/rts" display "nT/rts" min 0.0 max 1e-6,
+        "Bias random-walk coefficient (<= 1 uT/rts, 5e4 x the default: the bias stays finite over any run)";
+    mag_pink_noise: Real = "mag_pink_noise", Parameter(p.mag.pink_noise_t) unit "T" display "nT" min 0.0 max 1e-6,
+        "Pink (1/f) noise coefficient h, one-sided PSD h^2/f (<= 1 uT, 1e4 x the default)";
+    st_period: Real = "st_period", Parameter(p.st.period_s) unit "s" min 1e-6 max 1e6, "Star tracker update period";
+    st_fov: Real = "st_fov", Parameter(p.st.fov_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
+        "Field of view, full cone angle (> 0, <= pi)";
+    st_sigma: Real = "st_sigma", Parameter(p.st.sigma_rad) unit "rad" display "arcsec" min 0.0 max 0.1,
+        "Per-star noise, 1 sigma per cross axis (<= 0.1 rad: the small-rotation model)";
+    st_vmag_limit: Real = "st_vmag_limit", Parameter(p.st.vmag_limit) unit "mag" min -30.0 max 30.0, "Faintest star kept";
+    st_misalignment: RealVec<3> = "st_misalignment", Parameter(p.st.misalignment_rad) unit "rad" display "deg" min -3.141592653589793 max 3.141592653589793,
         "Star tracker mounting error, small rotation vector; boresight +Z_B when zero";
 }
 
