@@ -20,7 +20,8 @@ from fmpy.fmi2 import (
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-FMU_DIR = ROOT / "target" / "fmu"
+# ADCS_FMU_DIR: run the tests against other packaged FMUs (e.g. a build of an earlier commit)
+FMU_DIR = pathlib.Path(os.environ.get("ADCS_FMU_DIR", ROOT / "target" / "fmu"))
 UNITS = ("adcs_plant", "adcs_sensors", "adcs_gnc")
 
 

@@ -787,7 +787,7 @@ REFLECTION = np.diag([1.0, 1.0, -1.0])
     (dict(A0_BN=REFLECTION), ["A0_BN", "det", "-1"]),
     (dict(mtq_max=-1.5), ["mtq_max", "-1.5"]),
     (dict(field_model=2), ["field_model", "2"]),
-    (dict(h_max_internal=0.0), ["h_max_internal = 0"]),
+    (dict(h_max_internal=0.0), ['"h_max_internal" = 0', "allowed range is [1e-6, 100]"]),
 ], ids=["e=0.2", "e=1", "e<0", "J_asym", "J_not_spd", "J_triangle", "A0_not_ortho", "A0_reflection",
         "mtq_max<0", "field_model=2", "h_max_internal=0"])
 def test_bad_values_are_refused_with_a_message(plant, params, fragments):
