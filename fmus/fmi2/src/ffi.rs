@@ -8,28 +8,51 @@
 //! contract of the function of the same name: a component is one this library returned from
 //! `fmi2Instantiate` and has not freed (a null one is refused, and a foreign one is detected by
 //! its magic number where that is possible); the arrays are valid for the `nvr` elements given;
-//! strings are NUL-terminated; an `fmi2FMUstate` is one this library made and has not freed. What
-//! can be checked (null pointers, the call sequence, value references, values) is checked and
-//! refused with `fmi2Error` and a log message.
+//! strings are NUL-terminated. What can be checked (null pointers, the call sequence, value
+//! references, values, whether an `fmi2FMUstate` is one of the instance's live states) is checked
+//! and refused with `fmi2Error` and a log message.
 #![allow(clippy::missing_safety_doc)] // the contract above holds for every function of the module
 
 use crate::instance::{log_raw, Instance, Snapshot, Status};
 use crate::model::{InstantiateContext, Model};
 use crate::model_description;
 use crate::resources::resource_dir_from_uri;
-use crate::state_machine::Call;
+use crate::state_machine::{Call, State};
 use crate::table::VarTable;
-use crate::vars::Declarations;
+use crate::vars::{num, Declarations};
 use fmi_sys::fmi2 as sys;
 use std::ffi::{c_char, c_int, CStr, CString};
+use std::fmt::Display;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-const STATE_BOX_MAGIC: u64 = 0x4144_4353_5354_4154; // "ADCSSTAT"
+/// `vr = [..]` of the `n` value references at `vr` for the `logCalls` line, `(null)` for a null array.
+unsafe fn vr_list(vr: *const u32, n: usize) -> String {
+    if vr.is_null() || n == 0 {
+        return format!("nvr = {n}, vr = {}", if vr.is_null() { "(null)" } else { "[]" });
+    }
+    format!("nvr = {n}, vr = {}", list(std::slice::from_raw_parts(vr, n), |x| x.to_string()))
+}
 
-/// What an `fmi2FMUstate` points to.
-pub struct StateBox {
-    magic: u64,
-    snapshot: Snapshot,
+/// `[a, b, ...]` of the values, each as `f` writes it.
+fn list<T>(xs: &[T], f: impl Fn(&T) -> String) -> String {
+    let items: Vec<String> = xs.iter().map(f).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// The `n` values at `v` for the `logCalls` line (`(null)` for a null array).
+unsafe fn values<T: Copy>(v: *const T, n: usize, f: impl Fn(&T) -> String) -> String {
+    if v.is_null() {
+        return "(null)".to_string();
+    }
+    list(std::slice::from_raw_parts(v, n), f)
+}
+
+fn real(x: &f64) -> String {
+    num(*x).to_string()
+}
+
+fn display<T: Display>(x: &T) -> String {
+    x.to_string()
 }
 
 fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
@@ -58,6 +81,18 @@ pub unsafe fn with_instance<M: Model>(
     fn_name: &str,
     f: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> sys::fmi2Status {
+    with_instance_args(c, call, fn_name, String::new, f)
+}
+
+/// [`with_instance`] for a call with arguments: `args` writes them for the `logCalls` line
+/// (called only when that category is on, after the instance pointer was checked).
+pub unsafe fn with_instance_args<M: Model>(
+    c: sys::fmi2Component,
+    call: Call,
+    fn_name: &str,
+    args: impl FnOnce() -> String,
+    f: impl FnOnce(&mut Instance<M>) -> Status,
+) -> sys::fmi2Status {
     if c.is_null() {
         eprintln!("{}: {fn_name} called with a null fmi2Component", M::info().model_identifier);
         return Status::Error.raw();
@@ -70,7 +105,7 @@ pub unsafe fn with_instance<M: Model>(
         );
         return Status::Error.raw();
     }
-    let r = catch_unwind(AssertUnwindSafe(|| match inst.check_call(call, fn_name) {
+    let r = catch_unwind(AssertUnwindSafe(|| match inst.check_call(call, fn_name, args) {
         Ok(()) => f(inst),
         Err(s) => s,
     }));
@@ -185,8 +220,15 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
             eprintln!("{}: fmi2FreeInstance: not a live instance (already freed?)", M::info().model_identifier);
             return;
         }
-        (*inst).log_at(Status::Ok, model_description::LOG_CALLS, "fmi2FreeInstance");
+        let n = (*inst).state_count();
+        let line = if n == 0 {
+            "fmi2FreeInstance".to_string()
+        } else {
+            format!("fmi2FreeInstance (frees the {n} FMU state(s) of the instance not freed by fmi2FreeFMUstate)")
+        };
+        (*inst).log_at(Status::Ok, model_description::LOG_CALLS, &line);
         (*inst).mark_freed();
+        // Dropping the instance frees everything it owns, its FMU states included.
         drop(Box::from_raw(inst));
     }));
 }
@@ -197,7 +239,15 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const sys::fmi2String,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::SetDebugLogging, "fmi2SetDebugLogging", |inst| {
+    let args = || {
+        let names = if categories.is_null() {
+            "(null)".to_string()
+        } else {
+            values(categories, n, |p| cstr(*p).map_or("(null)".to_string(), |s| format!("{s:?}")))
+        };
+        format!("loggingOn = {logging_on}, nCategories = {n}, categories = {names}")
+    };
+    with_instance_args::<M>(c, Call::SetDebugLogging, "fmi2SetDebugLogging", args, |inst| {
         if n > 0 && categories.is_null() {
             return inst.fail(&format!("fmi2SetDebugLogging: null categories with nCategories = {n}"));
         }
@@ -220,7 +270,16 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_defined: sys::fmi2Boolean,
     stop: f64,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::SetupExperiment, "fmi2SetupExperiment", |inst| {
+    let args = || {
+        format!(
+            "toleranceDefined = {tolerance_defined}, tolerance = {}, startTime = {}, stopTimeDefined = {stop_defined}, \
+             stopTime = {}",
+            num(tolerance),
+            num(start),
+            num(stop)
+        )
+    };
+    with_instance_args::<M>(c, Call::SetupExperiment, "fmi2SetupExperiment", args, |inst| {
         inst.setup_experiment((tolerance_defined != 0).then_some(tolerance), start, (stop_defined != 0).then_some(stop))
     })
 }
@@ -243,40 +302,46 @@ pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     with_instance::<M>(c, Call::Reset, "fmi2Reset", |i| i.reset())
 }
 
+/// A getter: the arrays checked, the values read, and with `logCalls` on the values logged.
+unsafe fn get_values<M: Model, T: Copy>(
+    c: sys::fmi2Component,
+    fn_name: &str,
+    (vr, n, v): (*const u32, usize, *mut T),
+    get: fn(&mut Instance<M>, &[u32], &mut [T]) -> Status,
+    show: fn(&T) -> String,
+) -> sys::fmi2Status {
+    with_instance_args::<M>(
+        c,
+        Call::GetValues,
+        fn_name,
+        || vr_list(vr, n),
+        |inst| {
+            if let Err(s) = arrays_ok(inst, fn_name, n, &[vr.is_null(), v.is_null()]) {
+                return s;
+            }
+            if n == 0 {
+                return Status::Ok;
+            }
+            let st = get(inst, std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, n));
+            if st < Status::Error && inst.log_enabled[model_description::LOG_CALLS] {
+                let line = format!("{fn_name}: value = {}", values(v, n, show));
+                inst.log_at(Status::Ok, model_description::LOG_CALLS, &line);
+            }
+            st
+        },
+    )
+}
+
 pub unsafe fn get_real<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut f64) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::GetValues, "fmi2GetReal", |inst| {
-        if let Err(s) = arrays_ok(inst, "fmi2GetReal", n, &[vr.is_null(), v.is_null()]) {
-            return s;
-        }
-        if n == 0 {
-            return Status::Ok;
-        }
-        inst.get_real(std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, n))
-    })
+    get_values::<M, f64>(c, "fmi2GetReal", (vr, n, v), Instance::get_real, real)
 }
 
 pub unsafe fn get_integer<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut c_int) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::GetValues, "fmi2GetInteger", |inst| {
-        if let Err(s) = arrays_ok(inst, "fmi2GetInteger", n, &[vr.is_null(), v.is_null()]) {
-            return s;
-        }
-        if n == 0 {
-            return Status::Ok;
-        }
-        inst.get_integer(std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, n))
-    })
+    get_values::<M, c_int>(c, "fmi2GetInteger", (vr, n, v), Instance::get_integer, display)
 }
 
 pub unsafe fn get_boolean<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut c_int) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::GetValues, "fmi2GetBoolean", |inst| {
-        if let Err(s) = arrays_ok(inst, "fmi2GetBoolean", n, &[vr.is_null(), v.is_null()]) {
-            return s;
-        }
-        if n == 0 {
-            return Status::Ok;
-        }
-        inst.get_boolean(std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(v, n))
-    })
+    get_values::<M, c_int>(c, "fmi2GetBoolean", (vr, n, v), Instance::get_boolean, display)
 }
 
 /// This FMU has no String variables: any value reference is refused.
@@ -296,16 +361,28 @@ pub unsafe fn strings<M: Model>(
     })
 }
 
-pub unsafe fn set_real<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const f64) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::SetValues, "fmi2SetReal", |inst| {
-        if let Err(s) = arrays_ok(inst, "fmi2SetReal", n, &[vr.is_null(), v.is_null()]) {
+/// A setter: the arrays checked, the values set; with `logCalls` on the call is logged with them.
+unsafe fn set_values<M: Model, T: Copy>(
+    c: sys::fmi2Component,
+    fn_name: &str,
+    (vr, n, v): (*const u32, usize, *const T),
+    set: fn(&mut Instance<M>, &[u32], &[T]) -> Status,
+    show: fn(&T) -> String,
+) -> sys::fmi2Status {
+    let args = || format!("{}, value = {}", vr_list(vr, n), values(v, n, show));
+    with_instance_args::<M>(c, Call::SetValues, fn_name, args, |inst| {
+        if let Err(s) = arrays_ok(inst, fn_name, n, &[vr.is_null(), v.is_null()]) {
             return s;
         }
         if n == 0 {
             return Status::Ok;
         }
-        inst.set_real(std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, n))
+        set(inst, std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, n))
     })
+}
+
+pub unsafe fn set_real<M: Model>(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const f64) -> sys::fmi2Status {
+    set_values::<M, f64>(c, "fmi2SetReal", (vr, n, v), Instance::set_real, real)
 }
 
 pub unsafe fn set_integer<M: Model>(
@@ -314,15 +391,7 @@ pub unsafe fn set_integer<M: Model>(
     n: usize,
     v: *const c_int,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::SetValues, "fmi2SetInteger", |inst| {
-        if let Err(s) = arrays_ok(inst, "fmi2SetInteger", n, &[vr.is_null(), v.is_null()]) {
-            return s;
-        }
-        if n == 0 {
-            return Status::Ok;
-        }
-        inst.set_integer(std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, n))
-    })
+    set_values::<M, c_int>(c, "fmi2SetInteger", (vr, n, v), Instance::set_integer, display)
 }
 
 pub unsafe fn set_boolean<M: Model>(
@@ -331,68 +400,79 @@ pub unsafe fn set_boolean<M: Model>(
     n: usize,
     v: *const c_int,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::SetValues, "fmi2SetBoolean", |inst| {
-        if let Err(s) = arrays_ok(inst, "fmi2SetBoolean", n, &[vr.is_null(), v.is_null()]) {
-            return s;
-        }
-        if n == 0 {
-            return Status::Ok;
-        }
-        inst.set_boolean(std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(v, n))
-    })
+    set_values::<M, c_int>(c, "fmi2SetBoolean", (vr, n, v), Instance::set_boolean, display)
 }
 
-unsafe fn state_box<'a>(s: sys::fmi2FMUstate) -> Option<&'a mut StateBox> {
-    if s.is_null() {
-        return None;
+/// Why a state pointer is refused: it is none of the instance's live states.
+const NOT_OURS: &str = "the FMUstate is null or not a live state of this instance (freed, made by another instance, \
+                        or foreign)";
+
+/// The `*state` of a get or deserialise: a live state of this instance is overwritten; anything
+/// else (null, foreign, freed, another instance's) is left alone and a new state is handed out.
+unsafe fn store_state<M: Model>(inst: &mut Instance<M>, state: *mut sys::fmi2FMUstate, snap: Snapshot) {
+    match inst.state_of(*state) {
+        Some(existing) => *existing = snap,
+        None => *state = inst.add_state(snap),
     }
-    let b = &mut *(s as *mut StateBox);
-    (b.magic == STATE_BOX_MAGIC).then_some(b)
+}
+
+unsafe fn state_arg(state: *const sys::fmi2FMUstate) -> String {
+    if state.is_null() {
+        "FMUstate = (null pointer)".to_string()
+    } else {
+        format!("*FMUstate = {:?}", *state)
+    }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: sys::fmi2Component, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::FmuState, "fmi2GetFMUstate", |inst| {
-        if state.is_null() {
-            return inst.fail("fmi2GetFMUstate: null FMUstate pointer");
-        }
-        let snap = match inst.snapshot() {
-            Ok(s) => s,
-            Err(e) => return inst.fail(&format!("fmi2GetFMUstate: {e}")),
-        };
-        if let Some(existing) = state_box(*state) {
-            existing.snapshot = snap;
-        } else {
-            *state = Box::into_raw(Box::new(StateBox { magic: STATE_BOX_MAGIC, snapshot: snap })) as sys::fmi2FMUstate;
-        }
-        Status::Ok
-    })
+    with_instance_args::<M>(
+        c,
+        Call::FmuState,
+        "fmi2GetFMUstate",
+        || state_arg(state),
+        |inst| {
+            if state.is_null() {
+                return inst.fail("fmi2GetFMUstate: null FMUstate pointer");
+            }
+            let snap = match inst.snapshot() {
+                Ok(s) => s,
+                Err(e) => return inst.fail(&format!("fmi2GetFMUstate: {e}")),
+            };
+            store_state(inst, state, snap);
+            Status::Ok
+        },
+    )
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::FmuState, "fmi2SetFMUstate", |inst| match state_box(state) {
+    let args = || format!("FMUstate = {state:?}");
+    with_instance_args::<M>(c, Call::FmuState, "fmi2SetFMUstate", args, |inst| match inst.state_of(state) {
         Some(b) => {
-            let snap = b.snapshot.clone();
+            let snap = b.clone();
             inst.restore(&snap)
         }
-        None => inst.fail("fmi2SetFMUstate: the FMUstate is null or was not made by fmi2GetFMUstate of this FMU"),
+        None => inst.fail(&format!("fmi2SetFMUstate: {NOT_OURS}")),
     })
 }
 
 pub unsafe fn free_fmu_state<M: Model>(c: sys::fmi2Component, state: *mut sys::fmi2FMUstate) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::FmuState, "fmi2FreeFMUstate", |inst| {
-        if state.is_null() || (*state).is_null() {
-            return Status::Ok;
-        }
-        match state_box(*state) {
-            Some(b) => {
-                b.magic = 0;
-                drop(Box::from_raw(b as *mut StateBox));
+    with_instance_args::<M>(
+        c,
+        Call::FmuState,
+        "fmi2FreeFMUstate",
+        || state_arg(state),
+        |inst| {
+            if state.is_null() || (*state).is_null() {
+                return Status::Ok;
+            }
+            if inst.free_state(*state) {
                 *state = std::ptr::null_mut();
                 Status::Ok
+            } else {
+                inst.fail(&format!("fmi2FreeFMUstate: {NOT_OURS}"))
             }
-            None => inst.fail("fmi2FreeFMUstate: the FMUstate was not made by this FMU or is already freed"),
-        }
-    })
+        },
+    )
 }
 
 pub unsafe fn serialized_fmu_state_size<M: Model>(
@@ -404,13 +484,13 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         if size.is_null() {
             return inst.fail("fmi2SerializedFMUstateSize: null size pointer");
         }
-        match state_box(state).map(|b| b.snapshot.to_bytes()) {
+        match inst.state_of(state).map(|b| b.to_bytes()) {
             Some(Ok(bytes)) => {
                 *size = bytes.len();
                 Status::Ok
             }
             Some(Err(e)) => inst.fail(&format!("fmi2SerializedFMUstateSize: {e}")),
-            None => inst.fail("fmi2SerializedFMUstateSize: the FMUstate is null or not made by this FMU"),
+            None => inst.fail(&format!("fmi2SerializedFMUstateSize: {NOT_OURS}")),
         }
     })
 }
@@ -425,7 +505,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         if bytes.is_null() {
             return inst.fail("fmi2SerializeFMUstate: null byte buffer");
         }
-        match state_box(state).map(|b| b.snapshot.to_bytes()) {
+        match inst.state_of(state).map(|b| b.to_bytes()) {
             Some(Ok(data)) if data.len() <= size => {
                 std::ptr::copy_nonoverlapping(data.as_ptr() as *const sys::fmi2Byte, bytes, data.len());
                 Status::Ok
@@ -435,7 +515,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
                 data.len()
             )),
             Some(Err(e)) => inst.fail(&format!("fmi2SerializeFMUstate: {e}")),
-            None => inst.fail("fmi2SerializeFMUstate: the FMUstate is null or not made by this FMU"),
+            None => inst.fail(&format!("fmi2SerializeFMUstate: {NOT_OURS}")),
         }
     })
 }
@@ -446,7 +526,8 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut sys::fmi2FMUstate,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::FmuState, "fmi2DeSerializeFMUstate", |inst| {
+    let args = || format!("size = {size}, {}", state_arg(state));
+    with_instance_args::<M>(c, Call::FmuState, "fmi2DeSerializeFMUstate", args, |inst| {
         if bytes.is_null() || state.is_null() {
             return inst.fail("fmi2DeSerializeFMUstate: null byte buffer or null FMUstate pointer");
         }
@@ -461,11 +542,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
                 snap.guid, inst.guid
             ));
         }
-        if let Some(existing) = state_box(*state) {
-            existing.snapshot = snap;
-        } else {
-            *state = Box::into_raw(Box::new(StateBox { magic: STATE_BOX_MAGIC, snapshot: snap })) as sys::fmi2FMUstate;
+        if let Err(e) = inst.check_restorable(&snap) {
+            return inst.fail(&format!("fmi2DeSerializeFMUstate: state refused: {e}"));
         }
+        store_state(inst, state, snap);
         Status::Ok
     })
 }
@@ -480,19 +560,83 @@ pub unsafe fn model_exchange<M: Model>(c: sys::fmi2Component, fn_name: &str) -> 
     with_instance::<M>(c, Call::ModelExchange, fn_name, |_| Status::Error)
 }
 
-pub unsafe fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64, _no_prior: sys::fmi2Boolean) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::DoStep, "fmi2DoStep", |inst| inst.do_step(t, h))
+pub unsafe fn do_step<M: Model>(c: sys::fmi2Component, t: f64, h: f64, no_prior: sys::fmi2Boolean) -> sys::fmi2Status {
+    let args = || {
+        format!(
+            "currentCommunicationPoint = {}, communicationStepSize = {}, noSetFMUStatePriorToCurrentPoint = {no_prior}",
+            num(t),
+            num(h)
+        )
+    };
+    with_instance_args::<M>(c, Call::DoStep, "fmi2DoStep", args, |inst| inst.do_step(t, h, no_prior))
+}
+
+/// The status functions in the error state: `fmi2Error` with a message (a status query does not
+/// make an instance that failed usable again).
+fn status_in_error<M: Model>(inst: &mut Instance<M>, fn_name: &str) -> Option<Status> {
+    (inst.state == State::Error).then(|| {
+        inst.fail(&format!(
+            "{fn_name}: the instance is in the error state (a call failed, see the log); only fmi2Reset, \
+             fmi2SetFMUstate, the getters and fmi2FreeInstance are meaningful"
+        ))
+    })
+}
+
+/// A status kind this FMU cannot answer: `fmi2Discard` with a message; `fmi2DoStep` is
+/// synchronous here (it never answers fmi2Pending), so there is no asynchronous step to ask about.
+fn status_discard<M: Model>(inst: &mut Instance<M>, fn_name: &str, kind: sys::fmi2StatusKind) -> Status {
+    inst.log_at(
+        Status::Discard,
+        model_description::LOG_STATUS_WARNING,
+        &format!("{fn_name}: status kind {kind} is not available: fmi2DoStep is synchronous here"),
+    );
+    Status::Discard
 }
 
 pub unsafe fn get_status<M: Model>(c: sys::fmi2Component, kind: sys::fmi2StatusKind, fn_name: &str) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::GetStatus, fn_name, |inst| {
-        inst.log_at(
-            Status::Discard,
-            model_description::LOG_STATUS_WARNING,
-            &format!("{fn_name}: status kind {kind} is not available: fmi2DoStep is synchronous here"),
-        );
-        Status::Discard
-    })
+    with_instance_args::<M>(
+        c,
+        Call::GetStatus,
+        fn_name,
+        || format!("statusKind = {kind}"),
+        |inst| {
+            if let Some(s) = status_in_error(inst, fn_name) {
+                return s;
+            }
+            status_discard(inst, fn_name, kind)
+        },
+    )
+}
+
+/// A status function that can answer one status kind (`known`, with the value `answer()`): that
+/// one `fmi2OK`, any other `fmi2Discard` with a message, `fmi2Error` in the error state.
+unsafe fn kind_status<M: Model, T>(
+    c: sys::fmi2Component,
+    fn_name: &str,
+    (kind, value): (sys::fmi2StatusKind, *mut T),
+    known: sys::fmi2StatusKind,
+    answer: impl FnOnce(&Instance<M>) -> T,
+) -> sys::fmi2Status {
+    with_instance_args::<M>(
+        c,
+        Call::GetStatus,
+        fn_name,
+        || format!("statusKind = {kind}"),
+        |inst| {
+            if value.is_null() {
+                return inst.fail(&format!("{fn_name}: null value pointer"));
+            }
+            if let Some(s) = status_in_error(inst, fn_name) {
+                return s;
+            }
+            if kind == known {
+                *value = answer(inst);
+                Status::Ok
+            } else {
+                status_discard(inst, fn_name, kind)
+            }
+        },
+    )
 }
 
 pub unsafe fn get_real_status<M: Model>(
@@ -500,33 +644,14 @@ pub unsafe fn get_real_status<M: Model>(
     kind: sys::fmi2StatusKind,
     value: *mut f64,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::GetStatus, "fmi2GetRealStatus", |inst| {
-        if value.is_null() {
-            return inst.fail("fmi2GetRealStatus: null value pointer");
-        }
-        if kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime {
-            *value = inst.time;
-            Status::Ok
-        } else {
-            Status::Discard
-        }
-    })
+    kind_status::<M, f64>(c, "fmi2GetRealStatus", (kind, value), sys::fmi2StatusKind_fmi2LastSuccessfulTime, |i| i.time)
 }
 
+/// `fmi2Terminated`: false, the FMU never asks to end the simulation.
 pub unsafe fn get_boolean_status<M: Model>(
     c: sys::fmi2Component,
     kind: sys::fmi2StatusKind,
     value: *mut c_int,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Call::GetStatus, "fmi2GetBooleanStatus", |inst| {
-        if value.is_null() {
-            return inst.fail("fmi2GetBooleanStatus: null value pointer");
-        }
-        if kind == sys::fmi2StatusKind_fmi2Terminated {
-            *value = 0;
-            Status::Ok
-        } else {
-            Status::Discard
-        }
-    })
+    kind_status::<M, c_int>(c, "fmi2GetBooleanStatus", (kind, value), sys::fmi2StatusKind_fmi2Terminated, |_| 0)
 }

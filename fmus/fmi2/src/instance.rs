@@ -4,11 +4,21 @@
 use crate::model::{InstantiateContext, Log, Model, StepStatus};
 use crate::model_description::{self, LOG_CALLS, LOG_CATEGORIES, LOG_STATUS_ERROR, LOG_STATUS_FATAL};
 use crate::state_machine::{Call, State};
-use crate::vars::{Causality, Declarations, Values, VarType};
+use crate::vars::{num, num_prec, Causality, Declarations, Values, VarType};
 use fmi_sys::fmi2 as sys;
 use serde::{Deserialize, Serialize};
 use std::any::TypeId;
+use std::collections::HashMap;
 use std::ffi::CString;
+
+/// The largest |startTime| and |stopTime| `fmi2SetupExperiment` accepts [s]. The sensors count a
+/// sample as due within a tolerance relative to |t| (1e-10·|t|, capped at a thousandth of the
+/// period), and doubles are 1.5e-8 s apart at 1e8 s: up to here the tolerance stays a tenth of
+/// the default 0.1 s magnetometer period or less and the sample instants are resolved to better
+/// than a microsecond; beyond it, samples are taken early and huge times make
+/// `fmi2ExitInitializationMode` run for minutes (1e22 s: 13.7 s). 1e8 s is over three years:
+/// count the time from the start of the run (docs/USERS.md).
+pub const MAX_ABS_TIME_S: f64 = 1e8;
 
 /// Status codes, ordered by severity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -162,6 +172,13 @@ pub struct Instance<M: Model> {
     pub stop_time: Option<f64>,
     /// Whether `setup` has run on the current parameter values.
     pub set_up: bool,
+    /// (slot, index into `decl.vars`) of every Real output: what the output guard checks.
+    real_outputs: Vec<(usize, usize)>,
+    /// The FMU states this instance handed out and the importer has not freed, by the address
+    /// handed out (`fmi2FMUstate`). A pointer is looked up here before it is used, so a freed,
+    /// foreign or other instance's state is refused without being dereferenced; dropping the
+    /// instance (`fmi2FreeInstance`) frees every state left.
+    states: HashMap<usize, Box<Snapshot>>,
 }
 
 // The importer's environment pointer is only handed back to its own logger.
@@ -180,6 +197,10 @@ impl<M: Model> Instance<M> {
         let guid = model_description::guid(&M::info(), &decl);
         let values = decl.initial_values();
         let access = Access::table(&decl);
+        let real_outputs = (decl.vars.iter().enumerate())
+            .filter(|(_, v)| v.causality == Causality::Output && v.var_type == VarType::Real)
+            .map(|(i, v)| (v.slot, i))
+            .collect();
         let c_name = CString::new(ctx.instance_name.replace('\0', "?")).unwrap_or_default();
         let mut inst = Instance {
             magic: INSTANCE_MAGIC,
@@ -201,6 +222,8 @@ impl<M: Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             set_up: false,
+            real_outputs,
+            states: HashMap::new(),
         };
         inst.set_default_logging(logging_on);
         inst
@@ -261,10 +284,15 @@ impl<M: Model> Instance<M> {
         Status::Fatal
     }
 
-    /// The state-machine check of one call.
+    /// The state-machine check of one call; with `logCalls` on, logs the call and its
+    /// arguments (`args`, evaluated only then; empty for a call without arguments).
     #[inline]
-    pub fn check_call(&mut self, call: Call, fn_name: &str) -> Result<(), Status> {
-        self.log_at(Status::Ok, LOG_CALLS, fn_name);
+    pub fn check_call(&mut self, call: Call, fn_name: &str, args: impl FnOnce() -> String) -> Result<(), Status> {
+        if self.log_enabled[LOG_CALLS] {
+            let a = args();
+            let line = if a.is_empty() { fn_name.to_string() } else { format!("{fn_name}({a})") };
+            self.log_at(Status::Ok, LOG_CALLS, &line);
+        }
         if call.is_allowed(self.state) {
             return Ok(());
         }
@@ -320,19 +348,12 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
-        if !start.is_finite() {
-            return self.fail(&format!("fmi2SetupExperiment: startTime = {start} refused: must be finite"));
-        }
-        if let Some(stop) = stop {
-            if !(stop.is_finite() && stop >= start) {
-                return self.fail(&format!(
-                    "fmi2SetupExperiment: stopTime = {stop} refused: must be finite and >= startTime = {start}"
-                ));
-            }
+        if let Err(e) = check_times(start, stop) {
+            return self.fail(&format!("fmi2SetupExperiment: {e}"));
         }
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && tol > 0.0) {
-                return self.fail(&format!("fmi2SetupExperiment: tolerance = {tol} refused: must be > 0"));
+                return self.fail(&format!("fmi2SetupExperiment: tolerance = {} refused: must be > 0", num(tol)));
             }
         }
         self.start_time = start;
@@ -352,11 +373,39 @@ impl<M: Model> Instance<M> {
         let st = self.forward(log);
         match r {
             Ok(()) => {
+                let t0 = self.start_time;
+                if let Err(s) = self.guard_outputs(|| format!("initialisation at t = {} s", num(t0))) {
+                    return s;
+                }
                 self.set_up = true;
                 st
             }
             Err(e) => self.fail(&e),
         }
+    }
+
+    /// The output guard: a non-finite Real output is never handed out with `fmi2OK`. After a
+    /// set-up or a step, the first non-finite output fails the call (`fmi2Error`, error state)
+    /// with a message naming the variable, its value and the time (`when`).
+    #[inline]
+    fn guard_outputs(&mut self, when: impl FnOnce() -> String) -> Result<(), Status> {
+        let real = &self.values.real;
+        let Some(k) = self.real_outputs.iter().position(|&(slot, _)| !real[slot].is_finite()) else {
+            return Ok(());
+        };
+        Err(self.refuse_outputs(k, &when()))
+    }
+
+    #[cold]
+    fn refuse_outputs(&mut self, k: usize, when: &str) -> Status {
+        let (slot, i) = self.real_outputs[k];
+        let more = self.real_outputs[k + 1..].iter().filter(|&&(s, _)| !self.values.real[s].is_finite()).count();
+        let more = if more > 0 { format!(" (and {more} more output(s) not finite)") } else { String::new() };
+        let msg = format!(
+            "{when}: output {} = {} (not finite){more}; the unit stops",
+            self.decl.vars[i].name, self.values.real[slot]
+        );
+        self.fail(&msg)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
@@ -587,9 +636,9 @@ impl<M: Model> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
         let (bit, touches) = (self.state.bit(), self.touches());
         for (&vr, &x) in vrs.iter().zip(vals) {
-            // Booleans have no range: only the type and the state are checked.
+            // Booleans have no range: the type, the state and fmi2False (0) or fmi2True (1).
             match self.access.get(vr as usize) {
-                Some(a) if a.var_type == VarType::Boolean && a.settable_in & bit != 0 => {
+                Some(a) if a.var_type == VarType::Boolean && a.settable_in & bit != 0 && (x == 0 || x == 1) => {
                     self.values.boolean[a.slot as usize] = x != 0;
                     if touches {
                         self.set_up = false;
@@ -610,14 +659,21 @@ impl<M: Model> Instance<M> {
     fn set_boolean_checked(&mut self, vr: u32, x: i32) -> Result<(), Status> {
         let i = self.lookup("fmi2SetBoolean", vr, VarType::Boolean)?;
         self.check_settable("fmi2SetBoolean", i)?;
+        if x != 0 && x != 1 {
+            let name = &self.decl.vars[i].name;
+            return Err(self.fail(&format!(
+                "fmi2SetBoolean: \"{name}\" = {x} refused: an fmi2Boolean is fmi2False (0) or fmi2True (1)"
+            )));
+        }
         let slot = self.decl.vars[i].slot;
         self.values.boolean[slot] = x != 0;
         self.touched();
         Ok(())
     }
 
-    /// `fmi2DoStep`: the communication point must be the instance's own time.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+    /// `fmi2DoStep`: the communication point must be the instance's own time;
+    /// `no_prior` (noSetFMUStatePriorToCurrentPoint) an fmi2Boolean.
+    pub fn do_step(&mut self, t: f64, h: f64, no_prior: i32) -> Status {
         if !(h.is_finite() && h > 0.0) {
             return self
                 .fail(&format!("fmi2DoStep: communicationStepSize = {h:.16e} refused: must be a finite number > 0"));
@@ -625,15 +681,24 @@ impl<M: Model> Instance<M> {
         let tol = 1e-9 * self.time.abs().max(1.0);
         if !t.is_finite() || (t - self.time).abs() > tol {
             return self.fail(&format!(
-                "fmi2DoStep: expected currentCommunicationPoint = {:.16} but was {t:.16} (tolerance {tol:.1e} s)",
-                self.time
+                "fmi2DoStep: expected currentCommunicationPoint = {} but was {} (tolerance {tol:.1e} s)",
+                num_prec(self.time, 16),
+                num_prec(t, 16)
+            ));
+        }
+        if no_prior != 0 && no_prior != 1 {
+            return self.fail(&format!(
+                "fmi2DoStep: noSetFMUStatePriorToCurrentPoint = {no_prior} refused: an fmi2Boolean is fmi2False (0) \
+                 or fmi2True (1)"
             ));
         }
         if let Some(stop) = self.stop_time {
             let end = t + h;
             if end > stop + 1e-9 * stop.abs().max(1.0) {
                 return self.fail(&format!(
-                    "fmi2DoStep: step to t = {end:.16} goes beyond stopTime = {stop:.16} set in fmi2SetupExperiment"
+                    "fmi2DoStep: step to t = {} goes beyond stopTime = {} set in fmi2SetupExperiment",
+                    num_prec(end, 16),
+                    num_prec(stop, 16)
                 ));
             }
         }
@@ -642,10 +707,13 @@ impl<M: Model> Instance<M> {
         let st = self.forward(log);
         match r {
             Ok(()) => {
+                if let Err(s) = self.guard_outputs(|| format!("fmi2DoStep at t = {} s, step {} s", num(t), num(h))) {
+                    return s;
+                }
                 self.time = t + h;
                 st
             }
-            Err(e) => self.fail(&format!("fmi2DoStep at t = {t}: {e}")),
+            Err(e) => self.fail(&format!("fmi2DoStep at t = {}: {e}", num(t))),
         }
     }
 
@@ -662,10 +730,15 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    pub fn restore(&mut self, s: &Snapshot) -> Status {
+    /// What a state must be to be restored, before the model sees it: this FMU's GUID and value
+    /// table, a state of the state machine an FMU state can be taken in (a model that is set up
+    /// in the stepping states), times as `fmi2SetupExperiment` and `fmi2DoStep` allow them, and
+    /// every parameter and input value as the setters allow it (finite, declared min/max, the
+    /// model's `check_value`), every Real output finite (the output guard).
+    pub fn check_snapshot(&self, s: &Snapshot) -> Result<(), String> {
         if s.guid != self.guid {
-            return self.fail(&format!(
-                "fmi2SetFMUstate: the state belongs to an FMU with GUID {}, this instance has GUID {}",
+            return Err(format!(
+                "the state belongs to an FMU with GUID {}, this instance has GUID {}",
                 s.guid, self.guid
             ));
         }
@@ -673,10 +746,69 @@ impl<M: Model> Instance<M> {
             || s.values.integer.len() != self.values.integer.len()
             || s.values.boolean.len() != self.values.boolean.len()
         {
-            return self.fail("fmi2SetFMUstate: the state's value table does not match this FMU");
+            return Err("the state's value table does not match this FMU".into());
+        }
+        let stepping = matches!(s.state, State::StepComplete | State::Terminated);
+        if s.state == State::Fatal || (stepping && !s.set_up) {
+            return Err(format!(
+                "the state says state {} with the model {}set up, which no FMU state of this FMU is (altered state)",
+                s.state.name(),
+                if s.set_up { "" } else { "not " }
+            ));
+        }
+        check_times(s.start_time, s.stop_time)?;
+        let end = s.stop_time.map_or(MAX_ABS_TIME_S, |stop| stop + 1e-9 * stop.abs().max(1.0));
+        if !(s.time.is_finite() && s.time >= s.start_time && s.time <= end) {
+            return Err(format!(
+                "the state's time {} s is refused: it lies before its startTime {} s or is out of range",
+                num(s.time),
+                num(s.start_time)
+            ));
+        }
+        for v in &self.decl.vars {
+            let x = match v.var_type {
+                VarType::Real => s.values.real[v.slot],
+                VarType::Integer => s.values.integer[v.slot] as f64,
+                VarType::Boolean => continue,
+            };
+            match v.causality {
+                Causality::Parameter | Causality::Input => crate::model::check_scalar::<M>(&self.vars, v, x)?,
+                Causality::Output if !x.is_finite() => {
+                    return Err(format!("output {} = {x} refused: the value must be a finite number", v.name))
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Every check of a state to be restored, the model's included ([`Model::check_restored`],
+    /// on a scratch model of a fresh instantiation, so that this instance is left as it was):
+    /// what `fmi2DeSerializeFMUstate` runs on the bytes it is given.
+    pub fn check_restorable(&self, s: &Snapshot) -> Result<(), String> {
+        self.check_snapshot(s)?;
+        if !s.set_up {
+            return Ok(());
+        }
+        let mut scratch = M::instantiate(&self.ctx)?;
+        scratch.restore_state(&s.model)?;
+        scratch.check_restored(&self.vars, &s.values)
+    }
+
+    /// `fmi2SetFMUstate`. A refused state answers `fmi2Error` and leaves the instance in the
+    /// error state, its values and time as they were (the model may hold the refused state:
+    /// `fmi2SetFMUstate` of a valid state or `fmi2Reset` brings the instance back).
+    pub fn restore(&mut self, s: &Snapshot) -> Status {
+        if let Err(e) = self.check_snapshot(s) {
+            return self.fail(&format!("fmi2SetFMUstate: state refused: {e}"));
         }
         if let Err(e) = self.model.restore_state(&s.model) {
             return self.fail(&format!("fmi2SetFMUstate: {e}"));
+        }
+        if s.set_up {
+            if let Err(e) = self.model.check_restored(&self.vars, &s.values) {
+                return self.fail(&format!("fmi2SetFMUstate: state refused: {e}"));
+            }
         }
         self.values = s.values.clone();
         self.state = s.state;
@@ -686,6 +818,56 @@ impl<M: Model> Instance<M> {
         self.set_up = s.set_up;
         Status::Ok
     }
+}
+
+impl<M: Model> Instance<M> {
+    /// A new FMU state owned by this instance; the pointer handed out to the importer.
+    pub fn add_state(&mut self, s: Snapshot) -> sys::fmi2FMUstate {
+        let mut b = Box::new(s);
+        let p = &mut *b as *mut Snapshot;
+        self.states.insert(p as usize, b);
+        p as sys::fmi2FMUstate
+    }
+
+    /// The state behind `p` if it is one of this instance's live states (never dereferences `p`).
+    pub fn state_of(&mut self, p: sys::fmi2FMUstate) -> Option<&mut Snapshot> {
+        self.states.get_mut(&(p as usize)).map(|b| &mut **b)
+    }
+
+    /// Frees state `p`; false if it is none of this instance's live states.
+    pub fn free_state(&mut self, p: sys::fmi2FMUstate) -> bool {
+        self.states.remove(&(p as usize)).is_some()
+    }
+
+    /// How many FMU states the instance holds (handed out, not freed).
+    pub fn state_count(&self) -> usize {
+        self.states.len()
+    }
+}
+
+/// The start and stop time of an experiment: finite, |t| ≤ [`MAX_ABS_TIME_S`], stop ≥ start.
+fn check_times(start: f64, stop: Option<f64>) -> Result<(), String> {
+    let why_big = || {
+        format!(
+            "|t| must be <= {MAX_ABS_TIME_S:e} s: the sensors' sample clock resolves its instants relative to |t| \
+             (see docs/USERS.md: count the time from the start of the run)"
+        )
+    };
+    if !start.is_finite() {
+        return Err(format!("startTime = {start} refused: must be finite"));
+    }
+    if start.abs() > MAX_ABS_TIME_S {
+        return Err(format!("startTime = {} s refused: {}", num(start), why_big()));
+    }
+    if let Some(stop) = stop {
+        if !(stop.is_finite() && stop >= start) {
+            return Err(format!("stopTime = {} refused: must be finite and >= startTime = {}", num(stop), num(start)));
+        }
+        if stop.abs() > MAX_ABS_TIME_S {
+            return Err(format!("stopTime = {} s refused: {}", num(stop), why_big()));
+        }
+    }
+    Ok(())
 }
 
 /// Calls an importer's logger safely; used also before an instance exists.

@@ -70,6 +70,16 @@ pub trait Model: Sized + Send + 'static {
     /// Advances from `t` by `h` with the inputs in `values`, writes the outputs at `t + h`.
     fn do_step(&mut self, vars: &Self::Vars, values: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), String>;
 
+    /// Checks a restored state (`fmi2SetFMUstate`, `fmi2DeSerializeFMUstate`) whose model is set
+    /// up: `self` holds what [`Model::restore_state`] read, `values` the state's values, whose
+    /// parameters and inputs have passed the setters' checks already. Refuse what the model could
+    /// not have reached itself (internal parameters that differ from `values`, out-of-range
+    /// internal values), so that an altered state with a valid checksum is refused instead of
+    /// run. The default reads the parameters as `setup` does (the table's conversions).
+    fn check_restored(&self, vars: &Self::Vars, values: &Values) -> Result<(), String> {
+        vars.read_params(values).map(|_| ())
+    }
+
     /// The model's internal state (everything not in `values`) as bytes.
     fn save_state(&self) -> Result<Vec<u8>, String>;
 

@@ -109,13 +109,42 @@ impl ScalarVariable {
             return Some(format!("\"{}\" = {x} refused: the value must be a finite number", self.name));
         }
         let range = match (self.min, self.max) {
-            (Some(a), Some(b)) if x < a || x > b => format!("[{a}, {b}]"),
-            (Some(a), None) if x < a => format!(">= {a}"),
-            (None, Some(b)) if x > b => format!("<= {b}"),
+            (Some(a), Some(b)) if x < a || x > b => format!("[{}, {}]", num(a), num(b)),
+            (Some(a), None) if x < a => format!(">= {}", num(a)),
+            (None, Some(b)) if x > b => format!("<= {}", num(b)),
             _ => return None,
         };
         let unit = self.unit.map(|u| format!(" {u}")).unwrap_or_default();
-        Some(format!("\"{}\" = {x}{unit} refused: allowed range is {range}{unit}", self.name))
+        Some(format!("\"{}\" = {}{unit} refused: allowed range is {range}{unit}", self.name, num(x)))
+    }
+}
+
+/// A double as messages print it: as Rust's `{}` (shortest round trip, `0.1`, `17030`) where that is
+/// short, in `{:e}` form (`1e308`, `5e-324`, also shortest round trip) where the plain form would run
+/// to dozens of digits (|x| ≥ 1e16 or 0 < |x| < 1e-5).
+pub fn num(x: f64) -> Num {
+    Num(x, None)
+}
+
+/// [`num`] with `{:.prec$}` digits in the plain form (`0.1000000000000000`), for times.
+pub fn num_prec(x: f64, prec: usize) -> Num {
+    Num(x, Some(prec))
+}
+
+/// What [`num`] and [`num_prec`] return: formats as described there.
+#[derive(Clone, Copy, Debug)]
+pub struct Num(f64, Option<usize>);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a.is_finite() && a != 0.0 && !(1e-5..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else if let Some(p) = self.1 {
+            write!(f, "{:.*}", p, self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
     }
 }
 

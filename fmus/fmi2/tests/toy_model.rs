@@ -321,3 +321,275 @@ fn named_values_fill_the_params_with_the_setters_checks() {
     assert_eq!(refused("u", Real(2.0)), "\"u\" = 2 refused: it has causality input; only parameters can be given");
     assert_eq!(refused("y", Real(2.0)), "\"y\" = 2 refused: it has causality output; only parameters can be given");
 }
+
+/// Issue 15, the output guard: y += gain·u·h (1e307 a step for u = 5e307) overflows to +inf
+/// after about 18 steps; that step answers fmi2Error (never fmi2OK with a non-finite output)
+/// and the instance is in the error state.
+#[test]
+fn a_non_finite_output_is_never_answered_ok() {
+    let cb = callbacks();
+    let c = instantiate(&cb);
+    init(c);
+    unsafe {
+        let vr_u = 2u32;
+        assert_eq!(ffi::set_real::<Toy>(c, &vr_u, 1, &5e307), OK);
+        let (mut t, mut st, mut steps) = (0.0, OK, 0);
+        while st == OK && steps < 40 {
+            st = ffi::do_step::<Toy>(c, t, 0.1, 0);
+            if st == OK {
+                assert!(get(c, 3).is_finite());
+            }
+            t += 0.1;
+            steps += 1;
+        }
+        assert_eq!((st, steps > 10), (ERROR, true));
+        assert_eq!(ffi::do_step::<Toy>(c, t, 0.1, 0), ERROR); // the error state
+        ffi::free_instance::<Toy>(c);
+    }
+}
+
+/// Issue 15, minor defects: fmi2Booleans other than 0 and 1, noSetFMUStatePriorToCurrentPoint
+/// other than 0 and 1, a startTime or stopTime beyond 1e8 s are refused; the status functions
+/// answer fmi2Error in the error state.
+#[test]
+fn booleans_no_prior_start_times_and_status_in_the_error_state() {
+    let cb = callbacks();
+    unsafe {
+        for (start, stop_defined, stop, want) in [(1e22, 0, 0.0, ERROR), (0.0, 1, 1e9, ERROR), (-1e8, 1, 1e8, OK)] {
+            let c = instantiate(&cb);
+            assert_eq!(ffi::setup_experiment::<Toy>(c, 0, 0.0, start, stop_defined, stop), want, "{start} {stop}");
+            ffi::free_instance::<Toy>(c);
+        }
+
+        let c = instantiate(&cb);
+        init(c);
+        assert_eq!(ffi::do_step::<Toy>(c, 0.0, 0.1, 1), OK);
+        assert_eq!(ffi::do_step::<Toy>(c, 0.1, 0.1, 2), ERROR);
+        let mut t = -1.0;
+        assert_eq!(ffi::get_real_status::<Toy>(c, sys::fmi2StatusKind_fmi2LastSuccessfulTime, &mut t), ERROR);
+        let mut b = 7;
+        assert_eq!(ffi::get_boolean_status::<Toy>(c, sys::fmi2StatusKind_fmi2Terminated, &mut b), ERROR);
+        assert_eq!(ffi::get_status::<Toy>(c, sys::fmi2StatusKind_fmi2DoStepStatus, "fmi2GetIntegerStatus"), ERROR);
+        ffi::free_instance::<Toy>(c);
+    }
+}
+
+/// A toy with a Boolean input: 2, -1 and 255 are refused, 0 and 1 taken.
+mod booleans {
+    use super::*;
+    adcs_fmi2::variables! {
+        struct BVars;
+        params p: ();
+        outputs state: &f64;
+        flag: adcs_fmi2::Bool = "flag", Input(start false), "a flag";
+        y: Real = "y", Output(*state) unit "1", "y";
+    }
+    struct B;
+    impl Model for B {
+        type Vars = BVars;
+        fn info() -> ModelInfo {
+            ModelInfo {
+                model_identifier: "b",
+                description: "b",
+                version: "1",
+                default_step_s: 0.1,
+                default_stop_s: 1.0,
+            }
+        }
+        fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
+            Ok(B)
+        }
+        fn setup(&mut self, v: &BVars, values: &mut Values, _t: f64, _log: &mut Log) -> Result<(), String> {
+            v.write_outputs(values, &0.0);
+            Ok(())
+        }
+        fn do_step(&mut self, v: &BVars, values: &mut Values, _t: f64, _h: f64, _l: &mut Log) -> Result<(), String> {
+            v.write_outputs(values, &0.0);
+            Ok(())
+        }
+        fn save_state(&self) -> Result<Vec<u8>, String> {
+            Ok(vec![])
+        }
+        fn restore_state(&mut self, _b: &[u8]) -> Result<(), String> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn booleans_other_than_0_and_1_are_refused() {
+        let cb = callbacks();
+        let d = ffi::declarations::<B>();
+        let g = CString::new(adcs_fmi2::model_description::guid(&B::info(), &d)).unwrap();
+        let name = CString::new("b").unwrap();
+        for (x, want) in [(0, OK), (1, OK), (2, ERROR), (-1, ERROR), (255, ERROR)] {
+            unsafe {
+                let c = ffi::instantiate::<B>(name.as_ptr(), 1, g.as_ptr(), std::ptr::null(), &cb, 0, 0);
+                assert_eq!(ffi::set_boolean::<B>(c, &0u32, 1, &x), want, "fmi2SetBoolean {x}");
+                ffi::free_instance::<B>(c);
+            }
+        }
+    }
+}
+
+/// Issue 15, states: a state is one of the instance's own (another instance's, a freed one
+/// and foreign memory are refused without being read); fmi2FreeInstance frees those left.
+#[test]
+fn states_belong_to_their_instance_and_free_instance_frees_them() {
+    let cb = callbacks();
+    unsafe {
+        let a = instantiate(&cb);
+        let b = instantiate(&cb);
+        init(a);
+        init(b);
+        let mut s: sys::fmi2FMUstate = null_mut();
+        assert_eq!(ffi::get_fmu_state::<Toy>(a, &mut s), OK);
+        assert_eq!(ffi::set_fmu_state::<Toy>(b, s), ERROR); // not b's
+        let mut s_b = s;
+        assert_eq!(ffi::free_fmu_state::<Toy>(b, &mut s_b), ERROR);
+        let mut junk = [0u64; 8];
+        assert_eq!(ffi::set_fmu_state::<Toy>(a, junk.as_mut_ptr() as sys::fmi2FMUstate), ERROR);
+        ffi::free_instance::<Toy>(b);
+        let mut freed = s;
+        let a2 = instantiate(&cb);
+        assert_eq!(ffi::free_fmu_state::<Toy>(a2, &mut freed), ERROR);
+        ffi::free_instance::<Toy>(a2);
+        assert_eq!(ffi::set_fmu_state::<Toy>(a, s), OK);
+        assert_eq!(ffi::free_fmu_state::<Toy>(a, &mut s), OK);
+        assert!(s.is_null());
+        let mut s2: sys::fmi2FMUstate = freed;
+        assert_eq!(ffi::set_fmu_state::<Toy>(a, s2), ERROR); // freed
+                                                             // states not freed by the importer go with the instance (checked for leaks by the
+                                                             // count the instance keeps; the packaged FMUs' resident memory: tests/test_robustness.py)
+        for _ in 0..3 {
+            s2 = null_mut();
+            assert_eq!(ffi::get_fmu_state::<Toy>(a, &mut s2), OK);
+        }
+        assert_eq!((*(a as *mut adcs_fmi2::instance::Instance<Toy>)).state_count(), 3);
+        ffi::free_instance::<Toy>(a);
+    }
+}
+
+/// A serialised state with its CRC-32 recomputed over an altered payload: the layer checks
+/// the values as the setters do (gain = 11 > max 10 is refused, as fmi2SetReal refuses it).
+#[test]
+fn a_forged_state_with_a_valid_checksum_is_checked_like_the_setters() {
+    let cb = callbacks();
+    let c = instantiate(&cb);
+    init(c);
+    unsafe {
+        let mut s: sys::fmi2FMUstate = null_mut();
+        assert_eq!(ffi::get_fmu_state::<Toy>(c, &mut s), OK);
+        let mut size = 0usize;
+        assert_eq!(ffi::serialized_fmu_state_size::<Toy>(c, s, &mut size), OK);
+        let mut buf = vec![0u8; size];
+        assert_eq!(ffi::serialize_fmu_state::<Toy>(c, s, buf.as_mut_ptr() as *mut std::ffi::c_char, size), OK);
+        let pos = buf.windows(8).position(|w| w == 2.0f64.to_le_bytes()).expect("gain = 2 in the state");
+        let forge = |x: f64| {
+            let mut d = buf.clone();
+            d[pos..pos + 8].copy_from_slice(&x.to_le_bytes());
+            let crc = crc32fast_hash(&d[14..]);
+            d[10..14].copy_from_slice(&crc.to_le_bytes());
+            d
+        };
+        for (x, want) in [(3.0, OK), (11.0, ERROR), (f64::NAN, ERROR)] {
+            let d = forge(x);
+            let mut s2: sys::fmi2FMUstate = null_mut();
+            let st = ffi::deserialize_fmu_state::<Toy>(c, d.as_ptr() as *const std::ffi::c_char, d.len(), &mut s2);
+            assert_eq!(st, want, "gain = {x}");
+            if st == OK {
+                assert_eq!(ffi::set_fmu_state::<Toy>(c, s2), OK);
+            } else {
+                assert!(s2.is_null());
+                assert_eq!(ffi::reset::<Toy>(c), OK);
+                init(c);
+            }
+        }
+        ffi::free_instance::<Toy>(c);
+    }
+}
+
+/// CRC-32 (IEEE), as the layer's state format uses it.
+fn crc32fast_hash(d: &[u8]) -> u32 {
+    let mut crc = 0xffff_ffffu32;
+    for &b in d {
+        crc ^= b as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xedb8_8320 } else { crc >> 1 };
+        }
+    }
+    !crc
+}
+
+thread_local! {
+    static LINES: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+struct Capture;
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+    fn log(&self, r: &log::Record) {
+        LINES.with(|v| v.borrow_mut().push(r.args().to_string()));
+    }
+    fn flush(&self) {}
+}
+static CAPTURE: Capture = Capture;
+
+/// Issue 15: messages print huge and tiny doubles in `{:e}` form (not 300 digits); `logCalls`
+/// logs each call with its arguments; the output guard's message names the variable, its
+/// value and the time.
+#[test]
+fn messages_print_doubles_short_and_log_calls_have_their_arguments() {
+    let _ = log::set_logger(&CAPTURE);
+    log::set_max_level(log::LevelFilter::Trace);
+    let mut cb = callbacks();
+    cb.logger = Some(adcs_fmi2::fmi_sys::fmi2::logger::callback_logger_handler);
+    let name = CString::new("toy1").unwrap();
+    let g = guid();
+    let take = || LINES.with(|v| std::mem::take(&mut *v.borrow_mut()));
+    unsafe {
+        let c = ffi::instantiate::<Toy>(name.as_ptr(), 1, g.as_ptr(), std::ptr::null(), &cb, 0, 1);
+        take();
+        let vrs = [0u32, 2];
+        assert_eq!(ffi::set_real::<Toy>(c, vrs.as_ptr(), 2, [1.5, 0.25].as_ptr()), OK);
+        assert_eq!(take(), ["fmi2SetReal(nvr = 2, vr = [0, 2], value = [1.5, 0.25])"]);
+        assert_eq!(ffi::set_real::<Toy>(c, &0u32, 1, &1e308), ERROR);
+        let lines = take();
+        assert!(
+            lines.iter().any(|l| l.contains("\"gain\" = 1e308 1 refused: allowed range is [0, 10] 1")),
+            "{lines:?}"
+        );
+        assert_eq!(ffi::reset::<Toy>(c), OK);
+        init(c);
+        take();
+        assert_eq!(ffi::do_step::<Toy>(c, 0.0, 0.1, 0), OK);
+        assert_eq!(
+            take(),
+            ["fmi2DoStep(currentCommunicationPoint = 0, communicationStepSize = 0.1, noSetFMUStatePriorToCurrentPoint = 0)"]
+        );
+        assert_eq!(ffi::do_step::<Toy>(c, 5e-324, 0.1, 0), ERROR);
+        let lines = take();
+        assert!(
+            lines.iter().any(|l| l.contains("expected currentCommunicationPoint = 0.1000000000000000 but was 5e-324")),
+            "{lines:?}"
+        );
+        ffi::free_instance::<Toy>(c);
+
+        let c = ffi::instantiate::<Toy>(name.as_ptr(), 1, g.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        init(c);
+        assert_eq!(ffi::set_real::<Toy>(c, &2u32, 1, &f64::MAX), OK);
+        let (mut t, mut st) = (0.0, OK);
+        while st == OK {
+            st = ffi::do_step::<Toy>(c, t, 0.1, 0);
+            t += 0.1;
+        }
+        let lines = take();
+        assert!(
+            lines.iter().any(
+                |l| l.starts_with("fmi2DoStep at t = 0 s, step 0.1 s: output y = inf (not finite); the unit stops")
+            ),
+            "{lines:?}"
+        );
+        ffi::free_instance::<Toy>(c);
+    }
+}
