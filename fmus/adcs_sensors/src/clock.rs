@@ -12,12 +12,41 @@ use serde::{Deserialize, Serialize};
 /// Relative tolerance of the "sample is due" test (see the module documentation).
 pub const TIME_REL_TOL: f64 = 1e-10;
 
+/// Deserialised through [`ClockFields`] (the same fields, the same bytes): a restored clock
+/// whose period is not a finite number > 0 or whose instants are not finite is refused, since
+/// `take_due` would never stop taking samples (an FMU state altered with its checksum redone).
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(try_from = "ClockFields")]
 pub struct SampleClock {
     period_s: f64,
     t_start_s: f64,
     /// Index of the next sample to take.
     next_k: u64,
+}
+
+/// The fields of a [`SampleClock`] as serialised, before the checks.
+#[derive(Deserialize)]
+struct ClockFields {
+    period_s: f64,
+    t_start_s: f64,
+    next_k: u64,
+}
+
+impl TryFrom<ClockFields> for SampleClock {
+    type Error = String;
+    fn try_from(f: ClockFields) -> Result<Self, String> {
+        let c = SampleClock { period_s: f.period_s, t_start_s: f.t_start_s, next_k: f.next_k };
+        if !(c.period_s.is_finite() && c.period_s > 0.0) {
+            return Err(format!("sample clock refused: period {} s, must be a finite number > 0", c.period_s));
+        }
+        if !(c.t_start_s.is_finite() && c.time_of(c.next_k).is_finite()) {
+            return Err(format!(
+                "sample clock refused: start {} s, next sample {}: the sample instants must be finite",
+                c.t_start_s, c.next_k
+            ));
+        }
+        Ok(c)
+    }
 }
 
 impl SampleClock {
@@ -99,6 +128,23 @@ mod tests {
         assert_eq!(c.take_due(t0), None);
         assert_eq!(c.take_due(t0 + 0.05), None);
         assert_eq!(c.take_due(t0 + 0.1), Some(1));
+    }
+
+    /// Issue 15: a restored clock (an FMU state with a recomputed checksum) whose period is not a
+    /// finite number > 0 is refused; `take_due` would otherwise never stop. Valid clocks round-trip.
+    #[test]
+    fn a_restored_clock_with_a_bad_period_is_refused() {
+        let mut c = SampleClock::new(0.1);
+        c.restart(5.0);
+        c.take_due(5.0);
+        let bytes = postcard::to_stdvec(&c).unwrap();
+        let back: SampleClock = postcard::from_bytes(&bytes).unwrap();
+        assert_eq!((back.period_s(), back.time_of(1), back.next_index()), (0.1, 5.1, 1));
+        for bad in [-0.1, 0.0, f64::NAN, f64::INFINITY] {
+            let mut b = bytes.clone();
+            b[..8].copy_from_slice(&bad.to_le_bytes());
+            assert!(postcard::from_bytes::<SampleClock>(&b).is_err(), "period {bad}");
+        }
     }
 
     #[test]
