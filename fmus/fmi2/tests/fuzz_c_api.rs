@@ -15,6 +15,16 @@
 //!   and random bytes;
 //! - status queries, the unsupported and the Model Exchange functions, debug logging with known,
 //!   unknown and null categories, and calls on a null or foreign component pointer.
+//! - forged states (issue 15): a serialised state with one byte of its Real values altered and
+//!   the CRC-32 recomputed (with ADCS_FUZZ_FORGE_MODEL=1 also any byte of the model's own state),
+//!   restored and stepped: refused, or run without a hang (the time-out) and without a
+//!   non-finite output answered fmi2OK (a caught panic, fmi2Fatal, is tolerated only after such a
+//!   state);
+//! - states never freed: each instance owns the states it handed out (another instance's are
+//!   refused), and fmi2FreeInstance, with logCalls on, must say it frees exactly the states the
+//!   model counts as not freed; the harness itself never frees a state after its instance;
+//! - after every fmi2DoStep and fmi2ExitInitializationMode answered fmi2OK or fmi2Warning, every
+//!   Real output is read and must be finite (the output guard).
 //!
 //! Random calls alone would leave an instance in the error state after a few calls, so about
 //! half of the calls are `Op::Legal`: a call that is legal and sensible in the instance's state
@@ -38,7 +48,8 @@
 //! Environment: ADCS_FUZZ_CASES (cases per unit, default 1024), ADCS_FUZZ_MAX_OPS (calls per case,
 //! default 48), ADCS_FUZZ_SEED (a number, or `random`; default fixed, so CI is reproducible),
 //! ADCS_FUZZ_TIMEOUT_MS (per case, default 60000), ADCS_FUZZ_STATS=1 (counts of every
-//! function × state × status in target/tmp/), ADCS_FUZZ_LIB_DIR, ADCS_FUZZ_EXTREME=1.
+//! function × state × status in target/tmp/), ADCS_FUZZ_LIB_DIR, ADCS_FUZZ_EXTREME=1,
+//! ADCS_FUZZ_FORGE_MODEL=1 (forged bytes anywhere in a state, see tests/INTEROP.md).
 //!
 //! Extreme mode also draws steps up to 1e300 s, start times up to 1e300 s and sample periods
 //! and internal steps below 1e-3 s. It fails, by design of the units rather than of the export
@@ -472,6 +483,10 @@ enum Mutation {
     Flip(Index, u8),
     /// Another state value (0..=5 are the states, larger ones are invalid).
     SetState(u8),
+    /// XOR one byte of the values or the model's state and recompute the CRC-32: the checksum
+    /// passes, the contents must be checked (refused, or restored and then stepped without a
+    /// hang and without a non-finite output answered fmi2OK).
+    Forge(Index, u8),
 }
 
 #[derive(Clone, Debug)]
@@ -725,6 +740,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         1 => proptest::collection::vec(any::<u8>(), 1..16).prop_map(Mutation::Append),
         2 => (any::<Index>(), 1u8..=255).prop_map(|(i, x)| Mutation::Flip(i, x)),
         2 => (0u8..8).prop_map(Mutation::SetState),
+        3 => (any::<Index>(), 1u8..=255).prop_map(|(i, x)| Mutation::Forge(i, x)),
     ]
 }
 
@@ -1016,6 +1032,10 @@ struct Snap {
     time: f64,
     start: f64,
     stop: Option<f64>,
+    /// The instance (`Inst::id`) the FMU state belongs to: only it may use or free it.
+    owner: u64,
+    /// Bytes altered with a recomputed checksum (a forged state that the FMU accepted).
+    forged: bool,
 }
 
 struct Inst {
@@ -1030,13 +1050,29 @@ struct Inst {
     stop: Option<f64>,
     /// Which log categories are on.
     log_on: [bool; 5],
+    /// Unique in the case: owner of the FMU states the instance hands out.
+    id: u64,
+    /// FMU states handed out and not freed: fmi2FreeInstance frees them (it says how many).
+    states: usize,
+    /// A forged state was restored: its model may be anything that passed the checks.
+    forged: bool,
 }
 
 impl Inst {
     fn snap(&self) -> Snap {
-        Snap { state: self.state, time: self.time, start: self.start, stop: self.stop }
+        Snap {
+            state: self.state,
+            time: self.time,
+            start: self.start,
+            stop: self.stop,
+            owner: self.id,
+            forged: self.forged,
+        }
     }
 }
+
+/// The largest |startTime| and |stopTime| fmi2SetupExperiment accepts (MAX_ABS_TIME_S).
+const MAX_ABS_TIME_S: f64 = 1e8;
 
 fn set(statuses: &[u32]) -> u8 {
     statuses.iter().fold(0, |m, s| m | (1 << s))
@@ -1050,7 +1086,7 @@ struct Harness {
     u: &'static UnitLib,
     insts: [Option<Inst>; 2],
     handles: [Option<(sys::fmi2FMUstate, Snap)>; 4],
-    leaked: Vec<sys::fmi2FMUstate>,
+    next_id: u64,
     bytes: [Option<(Vec<u8>, Snap)>; 3],
     step: usize,
     trace: Vec<String>,
@@ -1070,7 +1106,7 @@ impl Harness {
             u,
             insts: [None, None],
             handles: [None; 4],
-            leaked: vec![],
+            next_id: 0,
             bytes: [None, None, None],
             step: 0,
             trace: vec![],
@@ -1195,6 +1231,37 @@ impl Harness {
         Ok(())
     }
 
+    /// The instance in `slot` is gone: so are its FMU states.
+    fn forget_states_of(&mut self, id: u64) {
+        for h in self.handles.iter_mut() {
+            if h.is_some_and(|h| h.1.owner == id) {
+                *h = None;
+            }
+        }
+    }
+
+    /// The id of the instance a call goes to (None: null or foreign component).
+    fn owner(&self, p: &Pre) -> Option<u64> {
+        p.slot.and_then(|i| self.insts[i].as_ref()).map(|i| i.id)
+    }
+
+    /// The FMU's answer to a successful fmi2DoStep or fmi2ExitInitializationMode: no Real
+    /// output may be non-finite (the output guard answers fmi2Error instead).
+    fn check_outputs_finite(&mut self, p: &Pre, what: &str) -> Result<(), TestCaseError> {
+        let outs: Vec<u32> =
+            self.u.vars.iter().filter(|v| v.ty == VT::Real && v.causality == Causality::Output).map(|v| v.vr).collect();
+        let mut vals = vec![0.0f64; outs.len()];
+        let st = unsafe { self.u.api.fmi2GetReal(p.c, outs.as_ptr(), outs.len(), vals.as_mut_ptr()) };
+        take_records();
+        if st != OK {
+            return self.fail(format!("{what}: fmi2GetReal of the outputs after it answered {st}"));
+        }
+        if let Some(k) = vals.iter().position(|x| !x.is_finite()) {
+            return self.fail(format!("{what} answered {st} with the output vr {} = {}", outs[k], vals[k]));
+        }
+        Ok(())
+    }
+
     fn inst(&mut self, p: &Pre) -> &mut Inst {
         self.insts[p.slot.unwrap()].as_mut().unwrap()
     }
@@ -1241,31 +1308,11 @@ impl Harness {
         }
     }
 
+    /// Frees the instances left; each frees the FMU states it still holds (never freed here:
+    /// that is what fmi2FreeInstance must do).
     fn cleanup(&mut self) {
         let u = self.u;
-        let mut states: Vec<sys::fmi2FMUstate> =
-            self.handles.iter_mut().filter_map(|h| h.take().map(|h| h.0)).collect();
-        states.append(&mut self.leaked);
-        if !states.is_empty() {
-            let cb = Box::new(sys::fmi2CallbackFunctions {
-                logger: None,
-                allocateMemory: None,
-                freeMemory: None,
-                stepFinished: None,
-                componentEnvironment: null_mut(),
-            });
-            let (name, guid) = (CString::new("cleanup").unwrap(), CString::new(u.guid.clone()).unwrap());
-            let res = CString::new(file_uri(&u.root.join("resources"))).unwrap();
-            unsafe {
-                let c = u.api.fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), res.as_ptr(), &*cb, 0, 0);
-                if !c.is_null() {
-                    for mut s in states {
-                        u.api.fmi2FreeFMUstate(c, &mut s);
-                    }
-                    u.api.fmi2FreeInstance(c);
-                }
-            }
-        }
+        self.handles = [None; 4];
         for k in 0..2 {
             if let Some(i) = self.insts[k].take() {
                 unsafe { u.api.fmi2FreeInstance(i.ptr) };
@@ -1307,6 +1354,7 @@ impl Harness {
                 if let Some(old) = self.insts[slot].take() {
                     unsafe { api.fmi2FreeInstance(old.ptr) };
                     self.trace.push(format!("fmi2FreeInstance(slot {slot}) [{:?}]", old.state));
+                    self.forget_states_of(old.id);
                 }
                 let plain = format!("fuzz-{}-{}-{slot}", u.id, self.case_no);
                 let name_s: Option<String> = match name {
@@ -1415,7 +1463,11 @@ impl Harness {
                         start: 0.0,
                         stop: None,
                         log_on: [logging_on, true, true, true, logging_on],
+                        id: self.next_id,
+                        states: 0,
+                        forged: false,
                     });
+                    self.next_id += 1;
                 }
             }
             Op::Free(t) => {
@@ -1425,8 +1477,22 @@ impl Harness {
                 self.trace.push(format!("fmi2FreeInstance({t:?})"));
                 if let Some(i) = p.slot {
                     let inst = self.insts[i].take().unwrap();
+                    self.forget_states_of(inst.id);
                     if !inst.logger && !records.is_empty() {
                         return self.fail(format!("fmi2FreeInstance logged {records:?} without a logger"));
+                    }
+                    // With logCalls on, the call's line says how many FMU states it frees.
+                    if inst.logger && inst.log_on[4] && inst.state != S::Fatal {
+                        let line = records.iter().find(|r| r.2.starts_with("fmi2FreeInstance"));
+                        let says = line.map(|r| {
+                            r.2.split("frees the ").nth(1).and_then(|t| t.split(' ').next()?.parse().ok()).unwrap_or(0)
+                        });
+                        if says != Some(inst.states) {
+                            return self.fail(format!(
+                                "fmi2FreeInstance with {} FMU state(s) not freed logged {line:?}",
+                                inst.states
+                            ));
+                        }
                     }
                 } else if !records.is_empty() {
                     return self.fail(format!("fmi2FreeInstance on a null/foreign pointer logged {records:?}"));
@@ -1477,7 +1543,8 @@ impl Harness {
                 let p = self.pre(t, Kind::SetupExperiment);
                 let stop = stop.map(|d| start + d);
                 let bad = !start.is_finite()
-                    || stop.is_some_and(|s| !(s.is_finite() && s >= start))
+                    || start.abs() > MAX_ABS_TIME_S
+                    || stop.is_some_and(|s| !(s.is_finite() && s >= start) || s.abs() > MAX_ABS_TIME_S)
                     || tol.is_some_and(|x| !(x.is_finite() && x > 0.0));
                 let st = unsafe {
                     api.fmi2SetupExperiment(
@@ -1515,6 +1582,7 @@ impl Harness {
                     let i = self.inst(&p);
                     i.state = S::StepComplete;
                     i.time = i.start;
+                    self.check_outputs_finite(&p, "fmi2ExitInitializationMode")?;
                 }
             }
             Op::Terminate(t) => {
@@ -1533,6 +1601,7 @@ impl Harness {
                     i.time = 0.0;
                     i.start = 0.0;
                     i.stop = None;
+                    i.forged = false;
                 }
             }
             Op::Get { t, ty, vrs, nulls } => {
@@ -1648,7 +1717,7 @@ impl Harness {
                 let mut refused = false;
                 for (s, x) in &items {
                     let (r, v) = self.resolve(VT::Boolean, *s);
-                    refused |= v.is_none_or(|v| !settable(v, p.s0));
+                    refused |= v.is_none_or(|v| !settable(v, p.s0)) || !matches!(*x, 0 | 1);
                     vr.push(r);
                     vals.push(*x);
                 }
@@ -1693,10 +1762,21 @@ impl Harness {
                 let refused = !(h.is_finite() && h > 0.0 && tc.is_finite())
                     || (tc - time).abs() > tol
                     || stop.is_some_and(|s| tc + h > s + 1e-9 * s.abs().max(1.0));
-                let expect = if refused { set(&[ERROR]) } else { set(&[OK, WARNING, ERROR]) };
+                let forged = p.slot.is_some_and(|i| self.insts[i].as_ref().unwrap().forged);
+                // After a forged state the model may panic (caught: fmi2Fatal), never hang.
+                let expect = match (refused, forged) {
+                    (true, _) => set(&[ERROR]),
+                    (false, false) => set(&[OK, WARNING, ERROR]),
+                    (false, true) => set(&[OK, WARNING, ERROR, FATAL]),
+                };
+                let what = format!("fmi2DoStep(t {tc:e}, h {h:e}) at time {time:e}");
                 let st = unsafe { api.fmi2DoStep(p.c, tc, h, no_prior as c_int) };
-                if self.post(&p, &format!("fmi2DoStep(t {tc:e}, h {h:e}) at time {time:e}"), st, expect)? {
+                if p.legal && st == FATAL {
+                    count_call("panic after a forged state", p.s0, st);
+                }
+                if self.post(&p, &what, st, expect)? {
                     self.inst(&p).time = tc + h;
+                    self.check_outputs_finite(&p, &what)?;
                 }
             }
             Op::GetState { t, into, init } => {
@@ -1713,34 +1793,36 @@ impl Harness {
                 let st = unsafe { api.fmi2GetFMUstate(p.c, sp) };
                 if self.post(&p, &format!("fmi2GetFMUstate(into {into}, {init:?})"), st, expect)? {
                     let snap = self.inst(&p).snap();
-                    self.store_handle(into, before, s, existing, snap)?;
+                    self.store_handle(&p, into, before, s, snap)?;
                 } else if s != before {
                     return self.fail("fmi2GetFMUstate refused but wrote the state pointer".into());
                 }
             }
             Op::SetState { t, h } => {
                 let p = self.pre(t, Kind::FmuState);
-                let (ptr, snap) = self.handle(h);
+                let (ptr, snap) = self.handle(h, self.owner(&p));
                 let st = unsafe { api.fmi2SetFMUstate(p.c, ptr) };
-                if self.post(
-                    &p,
-                    &format!("fmi2SetFMUstate({h:?})"),
-                    st,
-                    set(&[if snap.is_some() { OK } else { ERROR }]),
-                )? {
+                let expect = match snap {
+                    Some(s) if s.forged => set(&[OK, ERROR]),
+                    Some(_) => set(&[OK]),
+                    None => set(&[ERROR]),
+                };
+                if self.post(&p, &format!("fmi2SetFMUstate({h:?})"), st, expect)? {
                     let s = snap.unwrap();
                     let i = self.inst(&p);
                     i.state = s.state;
                     i.time = s.time;
                     i.start = s.start;
                     i.stop = s.stop;
+                    i.forged = s.forged;
                 }
             }
             Op::FreeState { t, h, null_pointer } => {
                 let p = self.pre(t, Kind::FmuState);
-                let (mut ptr, snap) = self.handle(h);
+                let (mut ptr, snap) = self.handle(h, self.owner(&p));
                 let sp: *mut sys::fmi2FMUstate = if null_pointer { null_mut() } else { &mut ptr };
-                let expect = set(&[if matches!(h, HSel::Foreign) && !null_pointer { ERROR } else { OK }]);
+                // A state of another instance (or foreign memory) is refused, null is a no-op.
+                let expect = set(&[if null_pointer || ptr.is_null() || snap.is_some() { OK } else { ERROR }]);
                 let st = unsafe { api.fmi2FreeFMUstate(p.c, sp) };
                 if self.post(&p, &format!("fmi2FreeFMUstate({h:?}, null pointer {null_pointer})"), st, expect)?
                     && !null_pointer
@@ -1750,12 +1832,13 @@ impl Harness {
                             return self.fail("fmi2FreeFMUstate did not set the state to NULL".into());
                         }
                         self.handles[k] = None;
+                        self.inst(&p).states -= 1;
                     }
                 }
             }
             Op::StateSize { t, h, null_out } => {
                 let p = self.pre(t, Kind::FmuState);
-                let (ptr, snap) = self.handle(h);
+                let (ptr, snap) = self.handle(h, self.owner(&p));
                 let mut size = 0usize;
                 let sp: *mut usize = if null_out { null_mut() } else { &mut size };
                 let expect = set(&[if snap.is_some() && !null_out { OK } else { ERROR }]);
@@ -1766,7 +1849,7 @@ impl Harness {
             }
             Op::Serialize { t, h, buf, store } => {
                 let p = self.pre(t, Kind::FmuState);
-                let (ptr, snap) = self.handle(h);
+                let (ptr, snap) = self.handle(h, self.owner(&p));
                 let mut size = 0usize;
                 let expect = set(&[if snap.is_some() { OK } else { ERROR }]);
                 let st = unsafe { api.fmi2SerializedFMUstateSize(p.c, ptr, &mut size) };
@@ -1853,6 +1936,28 @@ impl Harness {
                                     }
                                     d[sp] = *v;
                                 }
+                                Mutation::Forge(k, x) => {
+                                    // Past the header fields the model checks (state, times,
+                                    // set_up): the values and the model's state.
+                                    let stop_len = if d[sp + 17] == 0 { 1 } else { 9 };
+                                    let first = sp + 17 + stop_len + 1;
+                                    // The Real values (a one-byte length, then 8 bytes each),
+                                    // which the export layer checks; with ADCS_FUZZ_FORGE_MODEL=1
+                                    // anything up to the end, the model's own state included.
+                                    let n_real = u.vars.iter().filter(|v| v.ty == VT::Real).count();
+                                    let last = if env_flag("ADCS_FUZZ_FORGE_MODEL") {
+                                        d.len()
+                                    } else {
+                                        (first + if n_real < 128 { 1 } else { 2 } + 8 * n_real).min(d.len())
+                                    };
+                                    if first < last {
+                                        let pos = first + k.index(last - first);
+                                        d[pos] ^= x;
+                                        let crc = crc32fast::hash(&d[STATE_HEADER_LEN..]).to_le_bytes();
+                                        d[10..14].copy_from_slice(&crc);
+                                        snap = snap.map(|s| Snap { forged: true, ..s });
+                                    }
+                                }
                             }
                             (Some(d), snap)
                         }
@@ -1877,7 +1982,11 @@ impl Harness {
                 };
                 let before = s;
                 let stp: *mut sys::fmi2FMUstate = if matches!(init, HInit::NullPointer) { null_mut() } else { &mut s };
-                let expect = set(&[if restores.is_some() && !stp.is_null() { OK } else { ERROR }]);
+                let expect = match restores {
+                    Some(s) if !stp.is_null() && s.forged => set(&[OK, ERROR]),
+                    Some(_) if !stp.is_null() => set(&[OK]),
+                    _ => set(&[ERROR]),
+                };
                 static ONE_BYTE: [u8; 1] = [0];
                 let (bp, len) = match &data {
                     Some(d) => (if d.is_empty() { ONE_BYTE.as_ptr() } else { d.as_ptr() }, d.len()),
@@ -1885,7 +1994,8 @@ impl Harness {
                 };
                 let st = unsafe { api.fmi2DeSerializeFMUstate(p.c, bp as *const c_char, len, stp) };
                 if self.post(&p, &format!("fmi2DeSerializeFMUstate({src:?}, into {into}, {init:?})"), st, expect)? {
-                    self.store_handle(into, before, s, existing, restores.unwrap())?;
+                    let owner = self.owner(&p).unwrap();
+                    self.store_handle(&p, into, before, s, Snap { owner, ..restores.unwrap() })?;
                 } else if s != before {
                     return self.fail("fmi2DeSerializeFMUstate refused but wrote the state pointer".into());
                 }
@@ -1915,12 +2025,12 @@ impl Harness {
                                 _ => api.fmi2GetStringStatus(p.c, kind, &mut c),
                             }
                         };
-                        self.post(&p, &what, st, set(&[DISCARD]))?;
+                        self.post(&p, &what, st, set(&[if p.s0 == S::Error { ERROR } else { DISCARD }]))?;
                     }
                     StatusFn::Real => {
                         let mut v = f64::NAN;
                         let vp: *mut f64 = if null_out { null_mut() } else { &mut v };
-                        let expect = set(&[if null_out {
+                        let expect = set(&[if null_out || p.s0 == S::Error {
                             ERROR
                         } else if kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime {
                             OK
@@ -1935,7 +2045,7 @@ impl Harness {
                     StatusFn::Boolean => {
                         let mut v: c_int = 7;
                         let vp: *mut c_int = if null_out { null_mut() } else { &mut v };
-                        let expect = set(&[if null_out {
+                        let expect = set(&[if null_out || p.s0 == S::Error {
                             ERROR
                         } else if kind == sys::fmi2StatusKind_fmi2Terminated {
                             OK
@@ -2027,8 +2137,9 @@ impl Harness {
                 logging_on: x < 0.1,
             };
         };
-        let handle = (0..4).find(|k| self.handles[*k].is_some_and(|h| h.1.state == S::StepComplete));
-        let any_handle = (0..4).filter(|k| self.handles[*k].is_some()).nth(arg.index(4) % 4).or(handle);
+        let mine = |k: &usize| self.handles[*k].is_some_and(|h| h.1.owner == inst.id);
+        let handle = (0..4).find(|k| mine(k) && self.handles[*k].is_some_and(|h| h.1.state == S::StepComplete));
+        let any_handle = (0..4).filter(mine).nth(arg.index(4) % 4).or(handle);
         let any_bytes = (0..3).find(|k| self.bytes[*k].is_some());
         // Before the end of initialisation parameters and inputs, afterwards inputs only.
         let set_near = |inputs: bool| Op::SetReal {
@@ -2102,6 +2213,21 @@ impl Harness {
                     },
                     Op::SetState { t, h: HSel::Slot(3) },
                 ]),
+                // Restore a serialised state with one byte of its values or its model's state
+                // altered and the CRC-32 recomputed, then step it.
+                Op::Seq(vec![
+                    Op::GetState { t, into: 3, init: HInit::Null },
+                    Op::Serialize { t, h: HSel::Slot(3), buf: BufSel::Exact, store: 2 },
+                    Op::Deserialize {
+                        t,
+                        src: BytesSel::Stored(2, Mutation::Forge(arg, (x * 255.0) as u8 | 1)),
+                        into: 3,
+                        init: HInit::Reuse,
+                    },
+                    Op::SetState { t, h: HSel::Slot(3) },
+                    Op::DoStep { t, at: TSel::Exact, h: 0.1, no_prior: false },
+                    Op::DoStep { t, at: TSel::Exact, h: 0.1, no_prior: false },
+                ]),
                 Op::Status { t, which: StatusFn::Real, kind: 2, null_out: false },
             ],
             S::Terminated => {
@@ -2122,10 +2248,11 @@ impl Harness {
         choices.swap_remove(k)
     }
 
-    fn handle(&self, h: HSel) -> (sys::fmi2FMUstate, Option<Snap>) {
+    /// The pointer of handle `h` and, if it is a live state of instance `owner`, its snapshot.
+    fn handle(&self, h: HSel, owner: Option<u64>) -> (sys::fmi2FMUstate, Option<Snap>) {
         match h {
             HSel::Slot(k) => match self.handles[k] {
-                Some((p, s)) => (p, Some(s)),
+                Some((p, s)) => (p, (Some(s.owner) == owner).then_some(s)),
                 None => (null_mut(), None),
             },
             HSel::Null => (null_mut(), None),
@@ -2134,23 +2261,30 @@ impl Harness {
     }
 
     /// After a successful get or deserialise into handle slot `into`.
+    /// A given state of the instance itself is reused; anything else (null, foreign, another
+    /// instance's) gets a new state, which the instance owns (and frees at fmi2FreeInstance).
     fn store_handle(
         &mut self,
+        p: &Pre,
         into: usize,
         before: sys::fmi2FMUstate,
         after: sys::fmi2FMUstate,
-        existing: Option<sys::fmi2FMUstate>,
         snap: Snap,
     ) -> Result<(), TestCaseError> {
         if after.is_null() || after == foreign() {
             return self.fail(format!("the FMU gave the FMU state {after:?}"));
         }
-        if !before.is_null() && before != foreign() && after != before {
+        let own = self.handles.iter().flatten().any(|h| h.0 == before && h.1.owner == snap.owner);
+        if !before.is_null() && own && after != before {
             return self.fail("the FMU allocated a new FMU state instead of reusing the one given".into());
         }
-        if let Some(old) = existing {
-            if old != after {
-                self.leaked.push(old);
+        if !(own && after == before) {
+            self.inst(p).states += 1;
+        }
+        // A handle of the same pointer elsewhere in the table is this state too.
+        for h in self.handles.iter_mut() {
+            if h.is_some_and(|h| h.0 == after) {
+                *h = None;
             }
         }
         self.handles[into] = Some((after, snap));
@@ -2267,6 +2401,8 @@ fn fuzz(id: &'static str, test_name: &'static str) {
     if let Err(e) = result {
         panic!("{id}: {e}\n(the FMU's standard error is in {})", stderr_file(id).display());
     }
+    // Every case passed: no crash (signal), no hang (time-out), no non-finite output with fmi2OK.
+    eprintln!("{id}: {} cases passed: 0 crashes, 0 hangs, 0 non-finite outputs answered fmi2OK", runner.config().cases);
 }
 
 #[test]
