@@ -72,8 +72,6 @@ pub struct RunRecord {
     pub sim_time_s: f64,
     /// Wall time from instantiation to the end of the last step [s].
     pub wall_time_s: f64,
-    /// Whether the probe's [`Probe::initialized`] was called (the units initialised).
-    pub probe_initialized: bool,
     pub log: Vec<LogLine>,
     /// Files written (`results.csv`, when asked).
     pub files: Vec<PathBuf>,
@@ -269,7 +267,6 @@ pub fn run(plan: &SystemPlan, opts: &RunOptions, probe: &mut dyn Probe) -> Resul
 
     let wall = Instant::now();
     let mut failure = None;
-    let mut probe_initialized = false;
     let mut scheduler = Scheduler::new(plan.schedule.clone()).map_err(crate::Error::Run)?;
     let mut units = match instantiate(plan) {
         Ok(u) => Some(u),
@@ -283,7 +280,6 @@ pub fn run(plan: &SystemPlan, opts: &RunOptions, probe: &mut dyn Probe) -> Resul
         let r = (|| {
             scheduler.initialize(units)?;
             probe.initialized(units);
-            probe_initialized = true;
             let mut obs = RunObserver {
                 stop_tick: plan.schedule.stop_tick,
                 recorder,
@@ -313,7 +309,6 @@ pub fn run(plan: &SystemPlan, opts: &RunOptions, probe: &mut dyn Probe) -> Resul
         failure,
         sim_time_s: scheduler.time_s() - scheduler.schedule().start_s,
         wall_time_s,
-        probe_initialized,
         log: sink.lines(),
         files: opts.results_csv.iter().cloned().collect(),
     })
