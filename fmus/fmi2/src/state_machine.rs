@@ -15,6 +15,16 @@ pub enum State {
 }
 
 impl State {
+    /// Every state, in the standard's order.
+    pub const ALL: [State; 6] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+
     pub(crate) const fn bit(self) -> u8 {
         match self {
             State::Instantiated => 1,
@@ -99,15 +109,7 @@ impl Call {
 
     /// The states of the mask, for messages.
     pub fn allowed_states(self) -> String {
-        let all = [
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::Terminated,
-            State::Error,
-            State::Fatal,
-        ];
-        let names: Vec<&str> = all.iter().filter(|s| self.is_allowed(**s)).map(|s| s.name()).collect();
+        let names: Vec<&str> = State::ALL.iter().filter(|s| self.is_allowed(**s)).map(|s| s.name()).collect();
         if names.is_empty() {
             "no state of this FMU".to_string()
         } else {
@@ -122,14 +124,7 @@ mod tests {
 
     #[test]
     fn free_instance_always_works_and_do_step_only_when_stepping() {
-        for s in [
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::Terminated,
-            State::Error,
-            State::Fatal,
-        ] {
+        for s in State::ALL {
             assert!(Call::FreeInstance.is_allowed(s));
             assert_eq!(Call::DoStep.is_allowed(s), s == State::StepComplete);
             assert!(!Call::ModelExchange.is_allowed(s));
