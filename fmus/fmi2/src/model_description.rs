@@ -278,7 +278,10 @@ fn type_element(v: &ScalarVariable) -> BytesStart<'static> {
 }
 
 /// `<ModelStructure>`: every output, as output and initial unknown. Outputs are computed in
-/// fmi2DoStep from the state; none depends directly on an input.
+/// fmi2DoStep from the state; none depends directly on an input (`dependencies=""`). In
+/// initialization mode an output may depend on the inputs its row names (`depends [...]`, see
+/// [`initial_dependencies`]) and, conservatively, on every parameter (the knowns of
+/// initialization mode are the inputs and the variables with initial="exact").
 fn write_model_structure(w: &mut Xml, decl: &Declarations) {
     put(w, Event::Start(BytesStart::new("ModelStructure")));
     let outputs: Vec<usize> =
@@ -292,13 +295,57 @@ fn write_model_structure(w: &mut Xml, decl: &Declarations) {
     }
     put(w, Event::End(BytesEnd::new("Outputs")));
     put(w, Event::Start(BytesStart::new("InitialUnknowns")));
+    let params: Vec<usize> =
+        decl.vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Parameter).map(|(k, _)| k + 1).collect();
     for &i in &outputs {
+        let inputs = initial_dependencies(decl, &decl.vars[i - 1]).unwrap_or_else(|e| panic!("{e}"));
+        let mut deps: Vec<usize> = inputs.into_iter().chain(params.iter().copied()).collect();
+        deps.sort_unstable();
+        let deps: Vec<String> = deps.iter().map(usize::to_string).collect();
         let mut u = BytesStart::new("Unknown");
         u.push_attribute(("index", i.to_string().as_str()));
+        u.push_attribute(("dependencies", deps.join(" ").as_str()));
         put(w, Event::Empty(u));
     }
     put(w, Event::End(BytesEnd::new("InitialUnknowns")));
     put(w, Event::End(BytesEnd::new("ModelStructure")));
+}
+
+/// The indices (1-based, ascending) of the input scalars output `v` may depend on in
+/// initialization mode: every element of each variable its row names. A name that is not an
+/// input of the unit is refused (a unit's test calls [`check_dependencies`]).
+pub fn initial_dependencies(decl: &Declarations, v: &ScalarVariable) -> Result<Vec<usize>, String> {
+    let mut deps = Vec::new();
+    for &name in v.initial_deps {
+        let elements: Vec<usize> = decl
+            .vars
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| x.name == name || x.name.strip_prefix(name).is_some_and(|rest| rest.starts_with('[')))
+            .map(|(k, _)| k + 1)
+            .collect();
+        match elements.first().map(|&k| decl.vars[k - 1].causality) {
+            Some(Causality::Input) => deps.extend(elements),
+            Some(c) => {
+                return Err(format!("{}: depends on \"{name}\", which has causality {}, not input", v.name, c.name()))
+            }
+            None => return Err(format!("{}: depends on \"{name}\", which the unit does not declare", v.name)),
+        }
+    }
+    deps.sort_unstable();
+    deps.dedup();
+    Ok(deps)
+}
+
+/// For a unit's tests: every `depends [...]` of the table names an input of the unit.
+pub fn check_dependencies(decl: &Declarations) -> Result<(), String> {
+    for v in &decl.vars {
+        if v.causality != Causality::Output && !v.initial_deps.is_empty() {
+            return Err(format!("{}: only an output has initial dependencies", v.name));
+        }
+        initial_dependencies(decl, v)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -313,5 +360,35 @@ mod tests {
             [at(LOG_EVENTS), at(LOG_STATUS_WARNING), at(LOG_STATUS_ERROR), at(LOG_STATUS_FATAL), at(LOG_CALLS)],
             ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logCalls"]
         );
+    }
+
+    /// An output's `depends` lists every element of the inputs it names, with every parameter,
+    /// in ascending index order; a name that is not an input is refused with its reason.
+    #[test]
+    fn initial_dependencies_name_inputs() {
+        use crate::vars::Attr;
+        use crate::{Real, RealVec};
+        let mut d = Declarations::default();
+        let _: RealVec<2> = d.declare("u", Causality::Input, Some(vec![Start::Real(0.0); 2]), Attr::default(), "");
+        let _: Real = d.declare("k", Causality::Parameter, Some(vec![Start::Real(1.0)]), Attr::default(), "");
+        let _: Real = d.declare("y", Causality::Output, None, Attr::default().depends(&["u"]), "");
+        let _: Real = d.declare("z", Causality::Output, None, Attr::default(), "");
+        assert_eq!(initial_dependencies(&d, &d.vars[3]), Ok(vec![1, 2]));
+        assert_eq!(initial_dependencies(&d, &d.vars[4]), Ok(vec![]));
+        assert_eq!(check_dependencies(&d), Ok(()));
+        let xml = model_description_xml_for_test(&d);
+        assert!(xml.contains(r#"<Unknown index="4" dependencies="1 2 3"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Unknown index="5" dependencies="3"/>"#), "{xml}");
+        let _: Real = d.declare("w", Causality::Output, None, Attr::default().depends(&["k"]), "");
+        assert_eq!(check_dependencies(&d), Err("w: depends on \"k\", which has causality parameter, not input".into()));
+        d.vars.pop();
+        let _: Real = d.declare("v", Causality::Output, None, Attr::default().depends(&["x"]), "");
+        assert_eq!(check_dependencies(&d), Err("v: depends on \"x\", which the unit does not declare".into()));
+    }
+
+    fn model_description_xml_for_test(d: &Declarations) -> String {
+        let mut w = Writer::new(Vec::new());
+        write_model_structure(&mut w, d);
+        String::from_utf8(w.into_inner()).unwrap()
     }
 }

@@ -118,8 +118,9 @@ pub fn params_from_named<M: Model>(settings: &[(&str, NamedValue)]) -> Result<<M
     vars.read_params(&values)
 }
 
-/// For a unit's tests: the `Parameter` rows fill every field of the parameter struct once, and
-/// their start values give its `Default` (the physics' defaults are the declared starts).
+/// For a unit's tests: the `Parameter` rows fill every field of the parameter struct once, their
+/// start values give its `Default` (the physics' defaults are the declared starts), and every
+/// `depends [...]` names an input.
 /// Panics with what differs.
 pub fn check_table<V: VarTable>()
 where
@@ -127,6 +128,9 @@ where
 {
     let mut d = Declarations::default();
     let vars = V::declare(&mut d);
+    if let Err(e) = crate::model_description::check_dependencies(&d) {
+        panic!("the table's depends [...]: {e}");
+    }
     let mut rows = V::param_fields();
     rows.sort_unstable();
     let mut once = rows.clone();
@@ -167,7 +171,9 @@ where
 ///   Result<T, String>` (e.g. an Integer code to an enum, with [`choose`]); start `V` is given.
 /// - `Output(expr)`: written by `write_outputs` from `expr` (in terms of the `outputs` binding;
 ///   `as` casts allowed); outputs have no start value.
-/// - Attributes, each optional, in this order: `unit "…"`, `display "…"`, `min x`, `max x`.
+/// - Attributes, each optional, in this order: `unit "…"`, `display "…"`, `min x`, `max x`,
+///   and for an output `depends ["input", …]`: the inputs its initial value may depend on (the
+///   model description's `<InitialUnknowns>`; none when not given).
 ///   The variability follows from causality and type (parameter: fixed, Real: continuous, else
 ///   discrete): the export layer supports fixed parameters only.
 ///
@@ -188,7 +194,8 @@ macro_rules! variables {
         outputs $o:ident: $O:ty;
         $(
             $field:ident: $H:ty = $name:literal, $caus:ident($($bind:tt)*)
-            $(unit $unit:literal)? $(display $display:literal)? $(min $min:literal)? $(max $max:literal)?,
+            $(unit $unit:literal)? $(display $display:literal)? $(min $min:literal)? $(max $max:literal)?
+            $(depends [$($dep:literal),+ $(,)?])?,
             $desc:literal;
         )*
     ) => {
@@ -207,7 +214,8 @@ macro_rules! variables {
                 $Vars {
                     $($field: $crate::__variables_declare!(
                         d, $H, $name, $desc,
-                        $crate::Attr::default() $(.unit($unit))? $(.display($display))? $(.min($min))? $(.max($max))?;
+                        $crate::Attr::default() $(.unit($unit))? $(.display($display))? $(.min($min))? $(.max($max))?
+                            $(.depends(&[$($dep),+]))?;
                         $caus($($bind)*)
                     ),)*
                 }

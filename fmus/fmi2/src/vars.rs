@@ -87,6 +87,9 @@ pub struct ScalarVariable {
     pub display_unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// For an output: the inputs (variable names, `"A_BN"` for all of its elements) its value at
+    /// the end of initialisation may depend on; see [`Attr::depends`].
+    pub initial_deps: &'static [&'static str],
     pub description: String,
 }
 
@@ -163,6 +166,7 @@ pub struct Attr {
     pub display_unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    pub initial_deps: &'static [&'static str],
 }
 
 impl Attr {
@@ -181,6 +185,14 @@ impl Attr {
     }
     pub fn max(mut self, max: impl Into<f64>) -> Self {
         self.max = Some(max.into());
+        self
+    }
+    /// For an output: the inputs its value after `fmi2ExitInitializationMode` (and from
+    /// `fmi2Get*` in initialization mode) may depend on, by variable name. Not given: none (the
+    /// output then depends on the parameters only). The model description's
+    /// `<InitialUnknowns>` lists them, with every parameter.
+    pub fn depends(mut self, inputs: &'static [&'static str]) -> Self {
+        self.initial_deps = inputs;
         self
     }
 }
@@ -230,6 +242,7 @@ impl Declarations {
             display_unit: attr.display_unit,
             min: attr.min,
             max: attr.max,
+            initial_deps: attr.initial_deps,
             description: description.to_string(),
         });
         slot

@@ -37,26 +37,41 @@ variables! {
     r_n: RealVec<3> = "r_N", Input(start [p.orbit_a_m, 0.0, 0.0]) unit "m" display "km" min -1e10 max 1e10,
         "Known position, inertial axes (ideal orbit knowledge)";
 
-    // outputs
-    m_cmd: RealVec<3> = "m_cmd", Output(o.m_cmd_b_am2) unit "A.m2", "Commanded magnetorquer dipole, body axes";
-    rw_torque_cmd: Real = "rw_torque_cmd", Output(o.rw_torque_cmd_nm) unit "N.m" display "mN.m",
+    // outputs; `depends`: the inputs each may depend on at the end of initialisation (issue 15,
+    // <InitialUnknowns>). The q-method reads the stars; the MEKF is initialised from it (its rate
+    // estimate starts at zero) and takes the magnetometer sample (the field model needs r_N).
+    // Mode and commands are declared on every measurement (the mode on those of the estimator,
+    // which its convergence test reads): with the defaults they are zero at t0 (DETUMBLE, no field
+    // derivative yet), but the mode logic and the command laws read the estimates, the field and
+    // h_rw, and the parameters decide whether they already act at t0 (handover_dwell = 0 and a
+    // small mekf_p0_*: POINTING). bdot_gain_used depends on parameters only; the counters mag_seq
+    // and st_seq reach no output. Checked by tests/test_dependencies.py.
+    m_cmd: RealVec<3> = "m_cmd", Output(o.m_cmd_b_am2) unit "A.m2"
+        depends ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "h_rw", "r_N"], "Commanded magnetorquer dipole, body axes";
+    rw_torque_cmd: Real = "rw_torque_cmd", Output(o.rw_torque_cmd_nm) unit "N.m" display "mN.m"
+        depends ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "h_rw", "r_N"],
         "Commanded torque on the wheel about +Z_B (the body feels the opposite)";
-    mode: Int = "mode", Output(o.mode as i32) min 1 max 2, "1 DETUMBLE, 2 POINTING";
-    a_bn_est: RealMat<3, 3> = "A_BN_est", Output(o.a_bn_est) unit "1", "MEKF attitude estimate";
+    mode: Int = "mode", Output(o.mode as i32) min 1 max 2
+        depends ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "r_N"], "1 DETUMBLE, 2 POINTING";
+    a_bn_est: RealMat<3, 3> = "A_BN_est", Output(o.a_bn_est) unit "1"
+        depends ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "r_N"], "MEKF attitude estimate";
     omega_bn_b_est: RealVec<3> = "omega_BN_B_est", Output(o.omega_bn_b_est_rad_s) unit "rad/s" display "deg/s",
         "MEKF rate estimate, body axes";
-    a_bn_qm: RealMat<3, 3> = "A_BN_qm", Output(o.a_bn_qm) unit "1", "q-method solution of the latest star set";
-    qm_valid: Bool = "qm_valid", Output(o.qm_valid),
+    a_bn_qm: RealMat<3, 3> = "A_BN_qm", Output(o.a_bn_qm) unit "1" depends ["st_n", "st_s", "st_v"], "q-method solution of the latest star set";
+    qm_valid: Bool = "qm_valid", Output(o.qm_valid) depends ["st_n", "st_s", "st_v"],
         "The latest star set gave a q-method solution (>= 2 non-parallel stars)";
-    mekf_initialised: Bool = "mekf_initialised", Output(o.mekf_initialised),
+    mekf_initialised: Bool = "mekf_initialised", Output(o.mekf_initialised) depends ["st_n", "st_s", "st_v"],
         "The MEKF has been initialised from the q-method";
-    p_diag: RealVec<6> = "P_diag", Output(o.p_diag) unit "1",
+    p_diag: RealVec<6> = "P_diag", Output(o.p_diag) unit "1"
+        depends ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "r_N"],
         "Diagonal of the MEKF covariance: attitude [rad^2] (1..3), rate [rad^2/s^2] (4..6)";
-    tau_demand_b: RealVec<3> = "tau_demand_B", Output(o.tau_demand_b_nm) unit "N.m" display "mN.m",
+    tau_demand_b: RealVec<3> = "tau_demand_B", Output(o.tau_demand_b_nm) unit "N.m" display "mN.m"
+        depends ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "h_rw", "r_N"],
         "Torque demanded of the actuators in POINTING";
     bdot_gain_used: Real = "bdot_gain_used", Output(o.bdot_gain_nms) unit "N.m.s",
         "B-dot gain in use (the sizing formula when bdot_gain = 0)";
-    momentum_dump: Bool = "momentum_dump", Output(o.momentum_dump),
+    momentum_dump: Bool = "momentum_dump", Output(o.momentum_dump)
+        depends ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "h_rw", "r_N"],
         "POINTING is dumping the momentum of body + wheel before the slew (see pointing_unload_h)";
 
     // parameters

@@ -40,17 +40,17 @@ variables! {
     b_b: RealVec<3> = "b_B", Input(start B_B_DEFAULT_T) unit "T" display "nT" min -1e-2 max 1e-2,
         "True geomagnetic field from the plant, body axes (|value| <= 1e-2 T, 150 x the Earth's at its surface)";
 
-    mag_b: RealVec<3> = "mag_b", Output(s.mag().b_b_t) unit "T" display "nT",
+    mag_b: RealVec<3> = "mag_b", Output(s.mag().b_b_t) unit "T" display "nT" depends ["b_B"],
         "Measured magnetic field, body axes (held between samples)";
     mag_valid: Bool = "mag_valid", Output(s.mag().valid), "A magnetometer sample is present";
     mag_seq: Int = "mag_seq", Output(s.mag().seq),
         "Magnetometer sample counter: +1 at each new sample (lets an importer tell new samples from held ones)";
-    st_n: Int = "st_n", Output(s.stars().n as i32) min 0 max 4, "Number of valid stars, 0..4";
-    st_s: RealMat<4, 3> = "st_s", Output(s.stars().s_b) unit "1",
+    st_n: Int = "st_n", Output(s.stars().n as i32) min 0 max 4 depends ["A_BN"], "Number of valid stars, 0..4";
+    st_s: RealMat<4, 3> = "st_s", Output(s.stars().s_b) unit "1" depends ["A_BN"],
         "Measured star directions, body axes; row k is star k (brightest first)";
-    st_v: RealMat<4, 3> = "st_v", Output(s.stars().v_n) unit "1", "Catalogue directions of the same stars, inertial axes";
-    st_id: IntVec<4> = "st_id", Output(s.stars().id), "Hipparcos catalogue number of each star (0 if none)";
-    st_vmag: RealVec<4> = "st_vmag", Output(s.stars().vmag) unit "mag", "Visual magnitude of each star";
+    st_v: RealMat<4, 3> = "st_v", Output(s.stars().v_n) unit "1" depends ["A_BN"], "Catalogue directions of the same stars, inertial axes";
+    st_id: IntVec<4> = "st_id", Output(s.stars().id) depends ["A_BN"], "Hipparcos catalogue number of each star (0 if none)";
+    st_vmag: RealVec<4> = "st_vmag", Output(s.stars().vmag) unit "mag" depends ["A_BN"], "Visual magnitude of each star";
     st_seq: Int = "st_seq", Output(s.stars().seq), "Star tracker update counter: +1 at each new update";
 
     seed: Int = "seed", Parameter(p.seed via seed_streams, start 1),
