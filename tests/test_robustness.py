@@ -38,6 +38,76 @@ def test_a_forged_sensors_state_with_a_valid_checksum_is_refused():
         u.free()
 
 
+def test_a_forged_sensors_clock_start_is_refused():
+    """A serialised sensors state whose sample clocks start 1e5 s earlier (each double equal to
+    the start time moved in turn, CRC-32 recomputed): accepted before, and the next step then
+    took the 1e6 samples since that start (1e8 s: minutes); now each is refused by the sensors'
+    check of a restored state (the clocks are compared with the start time and the parameters),
+    and an unaltered state still restores."""
+    t0 = 123.456
+    u = Unit("adcs_sensors", logging_on=True)
+    try:
+        u.init(start=t0)
+        u.step(0.1)
+        s = u.slave.getFMUstate()
+        data = bytes(u.slave.serializeFMUstate(s))
+        u.slave.freeFMUstate(s)
+        start = struct.pack("<d", t0)
+        at = [k for k in range(14, len(data) - 7) if data[k : k + 8] == start]
+        assert len(at) >= 3, f"the start time and the two clocks' starts: found at {at}"
+        for k in at:
+            forged = crc_fixed(data[:k] + struct.pack("<d", t0 - 1e5) + data[k + 8 :])
+            v = Unit("adcs_sensors", logging_on=True)
+            try:
+                v.init(start=t0)
+                with pytest.raises(FMICallException):
+                    v.slave.deSerializeFMUstate(forged)
+                assert "state refused" in v.log_text(), v.log_text()
+            finally:
+                v.free()
+        good = u.slave.deSerializeFMUstate(data)
+        u.slave.setFMUstate(good)
+        u.slave.freeFMUstate(good)
+        u.step(0.1)
+    finally:
+        u.free()
+
+
+@pytest.mark.parametrize("unit", ["adcs_plant", "adcs_gnc"])
+def test_a_forged_model_state_of_plant_and_gnc_is_refused(unit):
+    """The plant's and the GNC's restored states are checked against their parameters (issue 15:
+    other forged states gave NaN outputs): a state whose every copy of the step-size-independent
+    double `mtq_max` (the unit's parameter and its copy inside the model) is altered in the
+    model part only is refused; the unaltered state restores."""
+    u = Unit(unit, logging_on=True)
+    try:
+        u.init()
+        u.step(0.1)
+        s = u.slave.getFMUstate()
+        data = bytes(u.slave.serializeFMUstate(s))
+        u.slave.freeFMUstate(s)
+        value = struct.pack("<d", u.get("mtq_max"))
+        at = [k for k in range(14, len(data) - 7) if data[k : k + 8] == value]
+        assert len(at) >= 2, f"mtq_max in the values and in the model: found at {at}"
+        k = at[-1]  # the model's copy comes after the values
+        forged = crc_fixed(data[:k] + struct.pack("<d", 0.5 * u.get("mtq_max")) + data[k + 8 :])
+        with pytest.raises(FMICallException):
+            u.slave.deSerializeFMUstate(forged)
+        assert "state refused" in u.log_text() and "differ" in u.log_text(), u.log_text()
+    finally:
+        u.free()
+    u = Unit(unit)
+    try:
+        u.init()
+        u.step(0.1)
+        good = u.slave.deSerializeFMUstate(data)
+        u.slave.setFMUstate(good)
+        u.slave.freeFMUstate(good)
+        u.step(0.1)
+    finally:
+        u.free()
+
+
 @pytest.mark.parametrize("unit", UNITS)
 def test_a_start_time_beyond_1e8_s_is_refused(unit):
     """startTime = 1e22 made the sensors' fmi2ExitInitializationMode run 13.7 s; every unit now

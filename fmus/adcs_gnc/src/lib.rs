@@ -317,6 +317,36 @@ impl Gnc {
         &self.outputs
     }
 
+    /// Refuses a restored GNC (an FMU state) that these `params` could not have become by time
+    /// `t_s` (issue 15: a state altered with its checksum redone must not be run): other
+    /// parameters or derived values (inverse inertia, onboard field, B-dot gain, J_min) than
+    /// `params` give bit for bit, a time other than `t_s` (beyond 1e-9 relative), an initialised
+    /// MEKF that fails its health check (finite, SPD covariance, rate within bounds), or held
+    /// commands that are not finite.
+    pub fn check_restored(&self, params: &GncParams, t_s: f64) -> Result<(), String> {
+        let fresh = Gnc::new(params.clone()).map_err(|e| e.to_string())?;
+        let same = self.params == fresh.params
+            && self.inertia_inv == fresh.inertia_inv
+            && self.field == fresh.field
+            && self.bdot_gain_nms.to_bits() == fresh.bdot_gain_nms.to_bits()
+            && self.j_min_kg_m2.to_bits() == fresh.j_min_kg_m2.to_bits();
+        if !same {
+            return Err("the GNC's parameters or derived values differ from those of its parameters".into());
+        }
+        let near = (self.t_s - t_s).abs() <= 1e-9 * t_s.abs().max(1.0);
+        if !near {
+            return Err(format!("the GNC is at t = {} s, the state at {t_s} s", self.t_s));
+        }
+        if self.mekf.initialised {
+            self.mekf.health().map_err(|why| format!("the GNC's MEKF: {why}"))?;
+        }
+        let held = [self.m_cmd_b_am2, self.b_n_hold_t, self.r_n_m, self.mag_b_last_t];
+        if !(held.iter().all(finite3) && self.rw_torque_cmd_nm.is_finite() && self.h_rw_nms.is_finite()) {
+            return Err("the GNC's held command or measurements are not finite".into());
+        }
+        Ok(())
+    }
+
     pub fn outputs(&self) -> &GncOutputs {
         &self.outputs
     }

@@ -503,3 +503,27 @@ fn no_star_yet_at_the_start_is_an_event() {
     let w = g.take_warnings();
     assert!(w.len() == 1 && w[0].contains("1 valid star(s)"), "{w:?}");
 }
+
+/// Truth: a GNC restored from its own history is accepted; one with other parameters, at
+/// another time, or with a covariance that is not positive definite (the forged state above) is
+/// refused by `Gnc::check_restored`, which the FMU runs on fmi2SetFMUstate and
+/// fmi2DeSerializeFMUstate (issue 15).
+#[test]
+fn a_restored_gnc_must_be_what_its_parameters_could_reach() {
+    let g = converged_at_rest();
+    let params = pointing_params();
+    let t = 20.0;
+    assert_eq!(g.check_restored(&params, t), Ok(()));
+    let round_trip: Gnc = postcard::from_bytes(&postcard::to_stdvec(&g).unwrap()).unwrap();
+    assert_eq!(round_trip.check_restored(&params, t), Ok(()));
+    let other = GncParams { mtq_max_am2: 1.0, ..params.clone() };
+    assert!(g.check_restored(&other, t).unwrap_err().contains("parameters or derived values differ"));
+    assert!(g.check_restored(&params, t + 1.0).unwrap_err().contains("the GNC is at t = 20"));
+    let mut bytes = postcard::to_stdvec(&g).unwrap();
+    let p = g.mekf().p;
+    let block: Vec<u8> = p.iter().flat_map(|x| x.to_le_bytes()).collect();
+    let at = bytes.windows(block.len()).position(|w| w == block.as_slice()).expect("P in the state");
+    bytes[at..at + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
+    let forged: Gnc = postcard::from_bytes(&bytes).unwrap();
+    assert!(forged.check_restored(&params, t).unwrap_err().contains("MEKF"));
+}

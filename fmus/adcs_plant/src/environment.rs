@@ -27,7 +27,7 @@ pub struct Environment {
 }
 
 /// Orbit and field models together.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EnvironmentModel {
     pub orbit: KeplerOrbit,
     pub field: DipoleField,

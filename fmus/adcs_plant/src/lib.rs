@@ -163,6 +163,69 @@ impl Plant {
         &self.params
     }
 
+    /// Refuses a plant (a restored FMU state) that these `params`, started at `t_start_s`, could
+    /// not have become by time `t_s`: parameters or derived models (inertia inverse, orbit, field,
+    /// torques, wheel limits) that differ bit for bit from those `params` give, a time other than
+    /// `t_s` (beyond 1e-9 relative), an attitude that is not a rotation (‖A Aᵀ − I‖ > 1e-9, what the integrator keeps at
+    /// 1e-13), a rate or environment that is not finite, a rate faster than one internal step can
+    /// follow (|ω| h_max_internal > 1 rad), or a wheel momentum, dipole or wheel torque beyond its
+    /// limit. (Issue 15: a state altered with its checksum redone must not be run.)
+    pub fn check_restored(&self, params: &PlantParams, t_start_s: f64, t_s: f64) -> Result<(), String> {
+        let fresh = Plant::new_at(params.clone(), t_start_s).map_err(|e| e.to_string())?;
+        let derived = [
+            ("parameters", self.params == fresh.params),
+            ("inertia", self.mass == fresh.mass),
+            ("orbit and field models", self.env_model == fresh.env_model),
+            ("torque models", self.torques == fresh.torques),
+            ("wheel limits", self.wheel == fresh.wheel),
+        ];
+        if let Some((what, _)) = derived.iter().find(|(_, same)| !same) {
+            return Err(format!("the plant's {what} differ from those of its parameters"));
+        }
+        // the plant sums its steps, the importer's communication points may round otherwise
+        let tol = 1e-9 * t_s.abs().max(1.0);
+        let near = |x: f64| (x - t_s).abs() <= tol;
+        if !(near(self.t_s) && near(self.env.t_s)) {
+            return Err(format!(
+                "the plant is at t = {} s, its environment at {} s, the state at {t_s} s",
+                self.t_s, self.env.t_s
+            ));
+        }
+        let s = &self.state;
+        let err = adcs_core::attitude::orthonormality_error(&s.a_bn);
+        if err.is_nan() || err > 1e-9 {
+            return Err(format!("the plant's attitude is not a rotation: ‖A Aᵀ − I‖ = {err:e}, allowed ≤ 1e-9"));
+        }
+        if s.a_bn.determinant() < 0.0 {
+            return Err("the plant's attitude is a reflection (det A_BN < 0)".into());
+        }
+        let w = s.omega_bn_b_rad_s.norm();
+        if w.is_nan() || w * self.params.h_max_internal_s > 1.0 {
+            return Err(format!(
+                "the plant's rate |omega| = {w:e} rad/s refused: allowed |omega| h_max_internal <= 1 rad ({:e} rad/s)",
+                1.0 / self.params.h_max_internal_s
+            ));
+        }
+        let e = &self.env;
+        let o = &e.orbit;
+        let env_finite = o.r_n_m.iter().chain(&o.v_n_m_s).chain(&e.b_n_t).chain(&e.r_hat_n).all(|x| x.is_finite())
+            && [o.ecc_anomaly_rad, o.sin_e, o.cos_e, e.gg_factor_s2].iter().all(|x| x.is_finite());
+        if !env_finite {
+            return Err("the plant's environment (orbit, field) is not finite".into());
+        }
+        let limits = [
+            ("h_rw", s.h_rw_nms.abs(), self.wheel.h_limit_nms),
+            ("rw_torque_applied", self.rw_torque_applied_nm.abs(), self.params.rw_torque_max_nm),
+            ("m_applied", self.m_applied_b_am2.amax(), self.params.mtq_max_am2),
+        ];
+        for (name, value, limit) in limits {
+            if value.is_nan() || value > limit * (1.0 + 1e-12) {
+                return Err(format!("the plant's {name} = {value:e} refused: beyond its limit {limit:e}"));
+            }
+        }
+        Ok(())
+    }
+
     /// Current time since epoch [s].
     pub fn time_s(&self) -> f64 {
         self.t_s
@@ -292,5 +355,57 @@ impl Plant {
             h_total_n_nms: self.mass.momentum_n_nms(s),
             e_kin_j: self.mass.kinetic_energy_j(s),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use orbit::KeplerOrbit;
+
+    /// A plant that ran 50 steps from t = 100 s with a saturating dipole and a wheel torque.
+    fn ran() -> (PlantParams, Plant) {
+        let p = PlantParams::default();
+        let mut plant = Plant::new_at(p.clone(), 100.0).unwrap();
+        let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(500.0, -3.0, 0.0), rw_torque_cmd_nm: 1.0 };
+        for _ in 0..50 {
+            plant.step(0.1, &cmd);
+        }
+        (p, plant)
+    }
+
+    /// Truth: the plant's own history is accepted (at its time, and at an importer's time that
+    /// rounds otherwise); each alteration a forged state could make (issue 15) is refused with
+    /// its reason.
+    #[test]
+    fn a_restored_plant_must_be_one_its_parameters_could_reach() {
+        let (p, plant) = ran();
+        let t = plant.time_s();
+        assert_eq!(plant.check_restored(&p, 100.0, t), Ok(()));
+        assert_eq!(plant.check_restored(&p, 100.0, 100.0 + 50.0 * 0.1), Ok(()));
+        type Forge = fn(&mut Plant);
+        let cases: [(&str, Forge); 11] = [
+            ("parameters differ", |q| q.params.mtq_max_am2 = 10.0),
+            ("inertia differ", |q| q.mass.inertia_inv_b[(0, 0)] *= 2.0),
+            ("orbit and field models differ", |q| {
+                q.env_model.orbit = KeplerOrbit::new(&OrbitElements { e: 0.1, ..q.params.orbit })
+            }),
+            ("torque models differ", |q| q.torques.gravity_gradient = false),
+            ("wheel limits differ", |q| q.wheel.h_limit_nms = 1e3),
+            ("the plant is at t", |q| q.t_s = -1e5),
+            ("not a rotation", |q| q.state.a_bn[(0, 0)] = 2.0),
+            ("reflection", |q| q.state.a_bn = -q.state.a_bn),
+            ("rate", |q| q.state.omega_bn_b_rad_s.y = 1e7),
+            ("environment", |q| q.env.orbit.sin_e = f64::NAN),
+            ("h_rw", |q| q.state.h_rw_nms = 1e3),
+        ];
+        for (why, forge) in cases {
+            let mut q = plant.clone();
+            forge(&mut q);
+            let e = q.check_restored(&p, 100.0, t).expect_err(why);
+            assert!(e.contains(why), "{why}: {e}");
+        }
+        let other = PlantParams { mtq_max_am2: 10.0, ..p.clone() };
+        assert!(plant.check_restored(&other, 100.0, t).unwrap_err().contains("parameters differ"));
     }
 }

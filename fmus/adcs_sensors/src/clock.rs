@@ -75,6 +75,29 @@ impl SampleClock {
         self.next_k
     }
 
+    /// Refuses a restored clock that is not the one `fresh` (the clock its parameters and start
+    /// time give) would be at communication point `t`: another period or start, or a next sample
+    /// that is not the first after `t` (within a thousandth of the period and a few ulps of `t`).
+    /// A clock started long before `t` would take every sample since its start in one step.
+    pub fn check_restored(&self, fresh: &SampleClock, t: f64, name: &str) -> Result<(), String> {
+        if self.period_s != fresh.period_s || self.t_start_s != fresh.t_start_s {
+            return Err(format!(
+                "the {name} clock (period {} s, start {} s) is not that of its parameters (period {} s, start {} s)",
+                self.period_s, self.t_start_s, fresh.period_s, fresh.t_start_s
+            ));
+        }
+        // take_due's own tolerance is at most 1e-3 T; a few ulps of t on top for the rounding
+        let tol = 1e-3 * self.period_s + 4.0 * f64::EPSILON * t.abs();
+        let next = self.time_of(self.next_k);
+        if !(next > t - tol && next <= t + self.period_s + tol) {
+            return Err(format!(
+                "the {name} clock's next sample at {next} s (sample {}) is not the first after the state's time {t} s",
+                self.next_k
+            ));
+        }
+        Ok(())
+    }
+
     /// If the next sample is due at communication point `t`, returns its index and marks
     /// it taken. Call repeatedly to take every due sample in order.
     #[inline]
@@ -158,5 +181,38 @@ mod tests {
         assert_eq!(c.take_due(0.39), None);
         assert_eq!(c.take_due(0.1 + 0.1 + 0.1 + 0.1), Some(2));
         assert_eq!(c.take_due(f64::NAN), None);
+    }
+
+    /// Truth: arithmetic of the sample grid. A clock that took every sample due up to each
+    /// communication point (0.1 s steps summed, from 0 s and from 1.7e9 s) passes its check at
+    /// every point; a moved start (the forged state of issue 15: −1e5 s), another period, a
+    /// next sample behind the time or more than a period ahead is refused.
+    #[test]
+    fn a_restored_clock_must_be_the_one_of_its_parameters() {
+        for t0 in [0.0, 1.7e9] {
+            let mut fresh = SampleClock::new(0.2);
+            fresh.restart(t0);
+            let mut c = fresh.clone();
+            let mut t = t0;
+            for k in 0..1000 {
+                if k > 0 {
+                    t += 0.1;
+                }
+                while c.take_due(t).is_some() {}
+                assert_eq!(c.check_restored(&fresh, t, "test"), Ok(()), "t = {t}");
+            }
+            let mut moved = c.clone();
+            moved.t_start_s = t0 - 1e5;
+            assert!(moved.check_restored(&fresh, t, "test").unwrap_err().contains("not that of its parameters"));
+            let mut period = c.clone();
+            period.period_s = 0.25;
+            assert!(period.check_restored(&fresh, t, "test").unwrap_err().contains("not that of its parameters"));
+            let mut behind = c.clone();
+            behind.next_k -= 3;
+            assert!(behind.check_restored(&fresh, t, "test").unwrap_err().contains("not the first after"));
+            let mut ahead = c.clone();
+            ahead.next_k += 2;
+            assert!(ahead.check_restored(&fresh, t, "test").unwrap_err().contains("not the first after"));
+        }
     }
 }

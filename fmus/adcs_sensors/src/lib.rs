@@ -193,6 +193,29 @@ impl Sensors {
         self.st.advance_to(t_to, a_bn, &self.catalogue);
     }
 
+    /// Refuses restored sensors (an FMU state) that these parameters, started at `t_start_s`,
+    /// could not have become by communication point `t_s` (issue 15: a state altered with its
+    /// checksum redone must not be run; a sample clock moved back would take every sample since
+    /// in one step). The noise states are the streams' own and are not checked; the export
+    /// layer's output guard refuses a step whose output they make non-finite.
+    pub fn check_restored(
+        &self,
+        mag: MagParams,
+        st: StarTrackerParams,
+        seed: u64,
+        t_start_s: f64,
+        t_s: f64,
+    ) -> Result<(), String> {
+        if self.seed != seed {
+            return Err(format!("the sensors' seed {} is not the parameter seed = {seed}", self.seed));
+        }
+        let mut fresh = Sensors::new(mag, st, seed, self.catalogue.clone()).map_err(|e| e.to_string())?;
+        fresh.mag.restart(seed, t_start_s);
+        fresh.st.restart(seed, t_start_s);
+        self.mag.check_restored(&fresh.mag, t_s)?;
+        self.st.check_restored(&fresh.st, t_s)
+    }
+
     pub fn mag(&self) -> &MagOutput {
         self.mag.output()
     }
@@ -390,6 +413,39 @@ mod tests {
         assert_eq!((s.mag().seq, s.mag().valid, s.stars().n), (0, false, 0));
         s.initial_sample(&a0, &b0);
         assert_eq!(snap(&s), a[0].1);
+    }
+
+    /// Truth: the sensors' own history is accepted (started at 0 s and at 1.7e9 s, epoch
+    /// seconds); other parameters, another seed or another start time are refused (issue 15:
+    /// a forged state; the clocks' own checks are tested in clock.rs).
+    #[test]
+    fn restored_sensors_must_be_what_their_parameters_could_reach() {
+        for t0 in [0.0, 1.7e9] {
+            let mut s = sensors(5);
+            let (a0, b0) = truth(0.0);
+            s.initial_sample_at(t0, &a0, &b0);
+            let mut t = t0;
+            let (mag, st) = (MagParams::default(), StarTrackerParams::default());
+            assert_eq!(s.check_restored(mag.clone(), st.clone(), 5, t0, t), Ok(()));
+            for i in 0..37 {
+                let (a, b) = truth(i as f64 * 0.1);
+                s.advance(t, t0 + (i + 1) as f64 * 0.1, &a, &b);
+                t = t0 + (i + 1) as f64 * 0.1;
+                assert_eq!(s.check_restored(mag.clone(), st.clone(), 5, t0, t), Ok(()), "t0 = {t0}, step {i}");
+            }
+            let e = s.check_restored(mag.clone(), st.clone(), 6, t0, t).unwrap_err();
+            assert!(e.contains("seed"), "{e}");
+            let other = MagParams { period_s: 0.2, ..mag.clone() };
+            let e = s.check_restored(other, st.clone(), 5, t0, t).unwrap_err();
+            assert!(e.contains("magnetometer's parameters"), "{e}");
+            let other = StarTrackerParams { sigma_rad: 1e-4, ..st.clone() };
+            let e = s.check_restored(mag.clone(), other, 5, t0, t).unwrap_err();
+            assert!(e.contains("star tracker's parameters"), "{e}");
+            let e = s.check_restored(mag.clone(), st.clone(), 5, t0 - 1e5, t).unwrap_err();
+            assert!(e.contains("clock"), "{e}");
+            let e = s.check_restored(mag, st, 5, t0, t + 100.0).unwrap_err();
+            assert!(e.contains("not the first after"), "{e}");
+        }
     }
 
     /// State save/restore (the FMU's get/set/serialize state): a copy deserialised from JSON

@@ -298,6 +298,21 @@ impl Magnetometer {
         &self.clock
     }
 
+    /// Refuses a restored magnetometer that `fresh` (built from its parameters and restarted at
+    /// the start time) could not have become by communication point `t`: other parameters or
+    /// mounting geometry, a clock that is not its own ([`SampleClock::check_restored`]), an output
+    /// that is not finite.
+    pub fn check_restored(&self, fresh: &Magnetometer, t: f64) -> Result<(), String> {
+        if self.params != fresh.params || self.geometry != fresh.geometry {
+            return Err("the magnetometer's parameters or geometry differ from those of its parameters".into());
+        }
+        self.clock.check_restored(&fresh.clock, t, "magnetometer")?;
+        if !self.out.b_b_t.iter().all(|x| x.is_finite()) {
+            return Err("the magnetometer's output is not finite".into());
+        }
+        Ok(())
+    }
+
     /// Takes every sample due at communication point `t` with the true field `b_b_t`.
     #[inline]
     pub fn advance_to(&mut self, t: f64, b_b_t: &Vector3<f64>) {

@@ -181,6 +181,21 @@ impl StarTracker {
         &self.clock
     }
 
+    /// Refuses a restored star tracker that `fresh` (built from its parameters and restarted at
+    /// the start time) could not have become by communication point `t`: other parameters or
+    /// mounting, a clock that is not its own ([`SampleClock::check_restored`]), more than 4
+    /// stars.
+    pub fn check_restored(&self, fresh: &StarTracker, t: f64) -> Result<(), String> {
+        if self.params != fresh.params || self.a_sb != fresh.a_sb {
+            return Err("the star tracker's parameters or mounting differ from those of its parameters".into());
+        }
+        self.clock.check_restored(&fresh.clock, t, "star tracker")?;
+        if self.out.n > 4 {
+            return Err(format!("the star tracker holds {} stars, at most 4", self.out.n));
+        }
+        Ok(())
+    }
+
     /// Takes every update due at communication point `t` with the true attitude `a_bn`.
     #[inline]
     pub fn advance_to(&mut self, t: f64, a_bn: &Matrix3<f64>, catalogue: &Catalogue) {

@@ -18,7 +18,7 @@ pub enum FieldModel {
 }
 
 /// A centred dipole field model.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DipoleField {
     pub model: FieldModel,
     /// `B₀ = √(g10² + g11² + h11²)` [T].

@@ -792,7 +792,7 @@ impl<M: Model> Instance<M> {
         }
         let mut scratch = M::instantiate(&self.ctx)?;
         scratch.restore_state(&s.model)?;
-        scratch.check_restored(&self.vars, &s.values)
+        scratch.check_restored(&self.vars, &s.values, s.start_time, s.time)
     }
 
     /// `fmi2SetFMUstate`. A refused state answers `fmi2Error` and leaves the instance in the
@@ -806,7 +806,7 @@ impl<M: Model> Instance<M> {
             return self.fail(&format!("fmi2SetFMUstate: {e}"));
         }
         if s.set_up {
-            if let Err(e) = self.model.check_restored(&self.vars, &s.values) {
+            if let Err(e) = self.model.check_restored(&self.vars, &s.values, s.start_time, s.time) {
                 return self.fail(&format!("fmi2SetFMUstate: state refused: {e}"));
             }
         }

@@ -75,8 +75,10 @@ pub trait Model: Sized + Send + 'static {
     /// parameters and inputs have passed the setters' checks already. Refuse what the model could
     /// not have reached itself (internal parameters that differ from `values`, out-of-range
     /// internal values), so that an altered state with a valid checksum is refused instead of
-    /// run. The default reads the parameters as `setup` does (the table's conversions).
-    fn check_restored(&self, vars: &Self::Vars, values: &Values) -> Result<(), String> {
+    /// run. `t_start` is the state's start time (`fmi2SetupExperiment`), `t` its current time.
+    /// The default reads the parameters as `setup` does (the table's conversions).
+    fn check_restored(&self, vars: &Self::Vars, values: &Values, t_start: f64, t: f64) -> Result<(), String> {
+        let _ = (t_start, t);
         vars.read_params(values).map(|_| ())
     }
 

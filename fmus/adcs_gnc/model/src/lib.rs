@@ -278,6 +278,13 @@ impl Model for GncFmu {
         *self = decode(bytes)?;
         Ok(())
     }
+
+    /// The restored GNC must be what its parameters could have become (`Gnc::check_restored`).
+    fn check_restored(&self, v: &Vars, values: &Values, _t_start: f64, t: f64) -> Result<(), String> {
+        let params = v.read_params(values)?;
+        let gnc = self.gnc.as_ref().ok_or("the state holds no GNC")?;
+        gnc.check_restored(&params, t)
+    }
 }
 
 #[cfg(test)]

@@ -156,6 +156,13 @@ impl Model for PlantFmu {
         self.plant = decode(bytes)?;
         Ok(())
     }
+
+    /// The restored plant must be one its parameters could have become (`Plant::check_restored`).
+    fn check_restored(&self, v: &Vars, values: &Values, t_start: f64, t: f64) -> Result<(), String> {
+        let params = v.read_params(values)?;
+        let plant = self.plant.as_ref().ok_or("the state holds no plant")?;
+        plant.check_restored(&params, t_start, t)
+    }
 }
 
 #[cfg(test)]

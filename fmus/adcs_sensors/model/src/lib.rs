@@ -179,6 +179,13 @@ impl Model for SensorsFmu {
         self.sensors = s;
         Ok(())
     }
+
+    /// The restored sensors must be what their parameters could have become (`Sensors::check_restored`).
+    fn check_restored(&self, v: &Vars, values: &Values, t_start: f64, t: f64) -> Result<(), String> {
+        let SensorParams { mag, st, seed } = v.read_params(values)?;
+        let s = self.sensors.as_ref().ok_or("the state holds no sensors")?;
+        s.check_restored(mag, st, seed, t_start, t)
+    }
 }
 
 #[cfg(test)]
