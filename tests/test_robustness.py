@@ -225,6 +225,19 @@ def test_messages_print_huge_doubles_short_and_log_calls_have_arguments():
         assert max(len(m) for _, _, m in u.messages) < 400
     finally:
         u.free()
+    # a value within the declared range that the unit's own check refuses: the unit's message
+    # printed 5e-324 with 324 digits (431 characters)
+    u = Unit("adcs_sensors", logging_on=True)
+    try:
+        u.slave.setupExperiment(startTime=0.0)
+        u.set("mag_resolution", 5e-324)
+        u.slave.enterInitializationMode()
+        with pytest.raises(FMICallException):
+            u.slave.exitInitializationMode()
+        assert "mag_resolution = 5e-324 is refused" in u.log_text(), u.log_text()
+        assert max(len(m) for _, _, m in u.messages) < 200, u.log_text()
+    finally:
+        u.free()
     u = Unit("adcs_plant", logging_on=True)
     try:
         u.init()

@@ -247,7 +247,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// Sends `msg` to the importer's logger if its category is on. The text is passed as the
-    /// argument of a "%s" format, never as the format itself.
+    /// argument of a "%s" format, never as the format itself; doubles printed at length are
+    /// shortened ([`crate::vars::short_numbers`]).
     pub fn log(&self, status: Status, category: &str, msg: &str) {
         let k = LOG_CATEGORIES.iter().position(|(n, _)| *n == category);
         if let Some(k) = k {
@@ -881,7 +882,7 @@ pub(crate) fn log_raw(
 ) {
     let Some(f) = logger else { return };
     let cat = CString::new(category).unwrap_or_default();
-    let text = CString::new(msg.replace('\0', "?")).unwrap_or_default();
+    let text = CString::new(crate::vars::short_numbers(msg).replace('\0', "?")).unwrap_or_default();
     let fmt = c"%s";
     // SAFETY: the importer promised a valid logger; every string is NUL-terminated and
     // outlives the call; the message is an argument, never the format.

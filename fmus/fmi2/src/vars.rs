@@ -134,6 +134,57 @@ pub fn num_prec(x: f64, prec: usize) -> Num {
     Num(x, Some(prec))
 }
 
+/// `msg` with every double that Rust's `{}` printed at length (`0.000…05`, `1000…0`: more than 20
+/// characters) rewritten as [`num`] prints it (`5e-324`, `1e308`), the value unchanged: a number
+/// is rewritten only if it is exactly the `{}` text of the double it parses to (so an integer
+/// counter that is no double's text stays as it is). What the units' own messages print goes
+/// through it on the way to the importer's logger (issue 15: messages with 300 digits).
+pub fn short_numbers(msg: &str) -> std::borrow::Cow<'_, str> {
+    const LONG: usize = 20;
+    let b = msg.as_bytes();
+    let number_at = |i: usize| -> usize {
+        // the end of the run of digits and at most one '.' starting at i
+        let mut j = i;
+        let mut dot = false;
+        while j < b.len()
+            && (b[j].is_ascii_digit() || (b[j] == b'.' && !dot && j + 1 < b.len() && b[j + 1].is_ascii_digit()))
+        {
+            dot |= b[j] == b'.';
+            j += 1;
+        }
+        j
+    };
+    let mut out = String::new();
+    let mut done = 0;
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit() && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'.'));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let j = number_at(i);
+        let sign = usize::from(i > 0 && b[i - 1] == b'-');
+        let text = &msg[i - sign..j];
+        let exponent = j < b.len() && matches!(b[j], b'e' | b'E');
+        if text.len() > LONG && !exponent {
+            if let Ok(x) = text.parse::<f64>() {
+                if x.to_string() == text {
+                    out.push_str(&msg[done..i - sign]);
+                    out.push_str(&num(x).to_string());
+                    done = j;
+                }
+            }
+        }
+        i = j;
+    }
+    if done == 0 {
+        return std::borrow::Cow::Borrowed(msg);
+    }
+    out.push_str(&msg[done..]);
+    std::borrow::Cow::Owned(out)
+}
+
 /// What [`num`] and [`num_prec`] return: formats as described there.
 #[derive(Clone, Copy, Debug)]
 pub struct Num(f64, Option<usize>);
@@ -292,5 +343,24 @@ impl Declarations {
     /// The variable of a name, if any.
     pub fn by_name(&self, name: &str) -> Option<&ScalarVariable> {
         self.vars.iter().find(|v| v.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Truth: Rust's `{}` of 5e-324, 1e308 and -1.5e-30; the same doubles after the rewrite; an
+    /// integer that is no double's `{}` text, short numbers, exponents and words untouched.
+    #[test]
+    fn long_doubles_in_a_message_are_shortened() {
+        let msg = format!("a = {} refused, b = {}, c = {}; ok", 5e-324, 1e308, -1.5e-30);
+        assert!(msg.len() > 600);
+        assert_eq!(short_numbers(&msg), "a = 5e-324 refused, b = 1e308, c = -1.5e-30; ok");
+        for kept in ["seq 18446744073709551615", "x = 0.1, y = 1e-300, t = 17030.25", "v2 A_BN[1,1] 12345"] {
+            assert_eq!(short_numbers(kept), kept);
+        }
+        let exact = 0.1 + 0.2;
+        assert_eq!(short_numbers(&format!("{exact}")), format!("{exact}"), "17 digits: short enough");
     }
 }
