@@ -246,3 +246,23 @@ def test_messages_print_huge_doubles_short_and_log_calls_have_arguments():
         assert f"fmi2GetReal(nvr = 1, vr = [{u.vr['A_BN[1,1]']}])" in (u.get("A_BN[1,1]"), u.log_text())[1]
     finally:
         u.free()
+
+
+@pytest.mark.parametrize("unit", UNITS)
+def test_a_step_just_before_the_start_time_gives_a_state_that_restores(unit):
+    """Found by the fuzz harness: fmi2DoStep accepts a communication point within 1e-9 s of the
+    instance's time, so t = -9.3e-10 s with h = 1e-16 s left the time before startTime = 0 and the
+    state taken then was refused by fmi2SetFMUstate. Now such a state restores, and a point more
+    than the tolerance before startTime is refused (so tiny steps cannot walk the time back)."""
+    u = Unit(unit, logging_on=True)
+    try:
+        u.init()
+        u.slave.doStep(currentCommunicationPoint=-9.3e-10, communicationStepSize=1e-16)
+        s = u.slave.getFMUstate()
+        u.slave.setFMUstate(s)
+        u.slave.freeFMUstate(s)
+        with pytest.raises(FMICallException):
+            u.slave.doStep(currentCommunicationPoint=-1.8e-9, communicationStepSize=1e-16)
+        assert "before startTime" in u.log_text(), u.log_text()
+    finally:
+        u.free()

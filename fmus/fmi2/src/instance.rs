@@ -687,6 +687,16 @@ impl<M: Model> Instance<M> {
                 num_prec(t, 16)
             ));
         }
+        // within the tolerance, but never further before startTime than it (repeated tiny steps
+        // from just before the instance's time would otherwise walk the time back without end)
+        let start_tol = start_time_tolerance(self.start_time);
+        if t < self.start_time - start_tol {
+            return self.fail(&format!(
+                "fmi2DoStep: currentCommunicationPoint = {} refused: before startTime = {} by more than {start_tol:.1e} s",
+                num_prec(t, 16),
+                num_prec(self.start_time, 16)
+            ));
+        }
         if no_prior != 0 && no_prior != 1 {
             return self.fail(&format!(
                 "fmi2DoStep: noSetFMUStatePriorToCurrentPoint = {no_prior} refused: an fmi2Boolean is fmi2False (0) \
@@ -759,7 +769,7 @@ impl<M: Model> Instance<M> {
         }
         check_times(s.start_time, s.stop_time)?;
         let end = s.stop_time.map_or(MAX_ABS_TIME_S, |stop| stop + 1e-9 * stop.abs().max(1.0));
-        if !(s.time.is_finite() && s.time >= s.start_time && s.time <= end) {
+        if !(s.time.is_finite() && s.time >= s.start_time - start_time_tolerance(s.start_time) && s.time <= end) {
             return Err(format!(
                 "the state's time {} s is refused: it lies before its startTime {} s or is out of range",
                 num(s.time),
@@ -872,6 +882,12 @@ fn check_times(start: f64, stop: Option<f64>) -> Result<(), String> {
 }
 
 /// Calls an importer's logger safely; used also before an instance exists.
+/// How far before startTime a communication point (and so the time of a state) may lie: the
+/// tolerance `fmi2DoStep` allows around the instance's time, at the start.
+fn start_time_tolerance(start: f64) -> f64 {
+    1e-9 * start.abs().max(1.0)
+}
+
 pub(crate) fn log_raw(
     logger: sys::fmi2CallbackLogger,
     env: sys::fmi2ComponentEnvironment,

@@ -1747,9 +1747,9 @@ impl Harness {
             }
             Op::DoStep { t, at, h, no_prior } => {
                 let p = self.pre(t, Kind::DoStep);
-                let (time, stop) = p.slot.map_or((0.0, None), |i| {
+                let (time, start, stop) = p.slot.map_or((0.0, 0.0, None), |i| {
                     let i = self.insts[i].as_ref().unwrap();
-                    (i.time, i.stop)
+                    (i.time, i.start, i.stop)
                 });
                 let tol = 1e-9 * time.abs().max(1.0);
                 let tc = match at {
@@ -1761,6 +1761,7 @@ impl Harness {
                 };
                 let refused = !(h.is_finite() && h > 0.0 && tc.is_finite())
                     || (tc - time).abs() > tol
+                    || tc < start - 1e-9 * start.abs().max(1.0)
                     || stop.is_some_and(|s| tc + h > s + 1e-9 * s.abs().max(1.0));
                 let forged = p.slot.is_some_and(|i| self.insts[i].as_ref().unwrap().forged);
                 // After a forged state the model may panic (caught: fmi2Fatal), never hang.
