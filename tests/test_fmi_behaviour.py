@@ -317,7 +317,7 @@ def test_altered_serialized_state_is_refused(unit):
         s = u.slave.getFMUstate()
         data = bytes(u.slave.serializeFMUstate(s))
         u.slave.freeFMUstate(s)
-        assert data[:8] == b"ADCSST\x00\x01" and data[8:10] == (2).to_bytes(2, "little")
+        assert data[:8] == b"ADCSST\x00\x01" and data[8:10] == (3).to_bytes(2, "little")
         for bad in (data[:-1] + bytes([data[-1] ^ 1]), data[:40] + bytes([data[40] ^ 0x80]) + data[41:],
                     data + b"\x00", data[:-3]):
             with pytest.raises(FMICallException):

@@ -19,7 +19,7 @@ use crate::model_description;
 use crate::resources::resource_dir_from_uri;
 use crate::state_machine::{Call, State};
 use crate::table::VarTable;
-use crate::vars::{num, Declarations};
+use crate::vars::{num, shown_text, Declarations};
 use fmi_sys::fmi2 as sys;
 use std::ffi::{c_char, c_int, CStr, CString};
 use std::fmt::Display;
@@ -53,6 +53,16 @@ fn real(x: &f64) -> String {
 
 fn display<T: Display>(x: &T) -> String {
     x.to_string()
+}
+
+/// A C string of a String getter or setter for the `logCalls` line: quoted and cut short when
+/// long ([`shown_text`]), `(null)` for a null pointer.
+unsafe fn c_text(p: &sys::fmi2String) -> String {
+    if p.is_null() {
+        "(null)".to_string()
+    } else {
+        shown_text(CStr::from_ptr(*p).to_bytes())
+    }
 }
 
 fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
@@ -344,20 +354,59 @@ pub unsafe fn get_boolean<M: Model>(c: sys::fmi2Component, vr: *const u32, n: us
     get_values::<M, c_int>(c, "fmi2GetBoolean", (vr, n, v), Instance::get_boolean, display)
 }
 
-/// This FMU has no String variables: any value reference is refused.
-pub unsafe fn strings<M: Model>(
+/// `fmi2GetString`: a pointer to each value's text in `value`, valid until the next
+/// `fmi2GetString` on this instance or `fmi2FreeInstance` (copy what is kept).
+pub unsafe fn get_string<M: Model>(
     c: sys::fmi2Component,
-    call: Call,
-    fn_name: &str,
     vr: *const u32,
     n: usize,
+    value: *mut sys::fmi2String,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, call, fn_name, |inst| {
+    const FN: &str = "fmi2GetString";
+    with_instance_args::<M>(
+        c,
+        Call::GetValues,
+        FN,
+        || vr_list(vr, n),
+        |inst| {
+            if let Err(s) = arrays_ok(inst, FN, n, &[vr.is_null(), value.is_null()]) {
+                return s;
+            }
+            if n == 0 {
+                return Status::Ok;
+            }
+            let st = inst.get_string(std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(value, n));
+            if st < Status::Error && inst.log_enabled[model_description::LOG_CALLS] {
+                let line = format!("{FN}: value = {}", values(value, n, |p| c_text(p)));
+                inst.log_at(Status::Ok, model_description::LOG_CALLS, &line);
+            }
+            st
+        },
+    )
+}
+
+/// `fmi2SetString`: each value a NUL-terminated C string, copied; checked as
+/// [`Instance::set_string`] says (a null pointer among them is refused).
+pub unsafe fn set_string<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const u32,
+    n: usize,
+    value: *const sys::fmi2String,
+) -> sys::fmi2Status {
+    const FN: &str = "fmi2SetString";
+    let args = || format!("{}, value = {}", vr_list(vr, n), values(value, n, |p| c_text(p)));
+    with_instance_args::<M>(c, Call::SetValues, FN, args, |inst| {
+        if let Err(s) = arrays_ok(inst, FN, n, &[vr.is_null(), value.is_null()]) {
+            return s;
+        }
         if n == 0 {
             return Status::Ok;
         }
-        let first = if vr.is_null() { "(null)".to_string() } else { (*vr).to_string() };
-        inst.fail(&format!("{fn_name}: value reference {first} refused: this FMU has no String variables"))
+        let texts: Vec<Option<&[u8]>> = std::slice::from_raw_parts(value, n)
+            .iter()
+            .map(|&p| (!p.is_null()).then(|| CStr::from_ptr(p).to_bytes()))
+            .collect();
+        inst.set_string(std::slice::from_raw_parts(vr, n), &texts)
     })
 }
 

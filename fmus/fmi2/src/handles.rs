@@ -5,6 +5,8 @@
 //! row-major. [`Values::get`] and [`Values::set`] read and write a handle as any Rust type that
 //! implements [`VarValue`] for it; [`StartValue`] turns a Rust value into the start values of
 //! the model description.
+//!
+//! A String ([`Str`]) is held as a Rust `String`; [`Values::str`] reads it without a copy.
 
 use crate::vars::{Start, Values, VarType};
 use nalgebra::{Matrix3, Vector3};
@@ -27,6 +29,9 @@ pub struct IntVec<const N: usize>(pub usize);
 /// Handle to one Boolean.
 #[derive(Clone, Copy, Debug)]
 pub struct Bool(pub usize);
+/// Handle to one String (held as a Rust `String`; start values `"…"` or a `String` field).
+#[derive(Clone, Copy, Debug)]
+pub struct Str(pub usize);
 
 /// What a handle type declares: its FMI type and the names of its scalars.
 pub trait Handle: Copy {
@@ -58,6 +63,11 @@ impl Values {
     #[inline]
     pub fn set<H, T: VarValue<H>>(&mut self, h: H, value: &T) {
         value.put(self, h)
+    }
+    /// The value of String handle `h`, borrowed (`get` gives a copy).
+    #[inline]
+    pub fn str(&self, h: Str) -> &str {
+        &self.string[h.0]
     }
 }
 
@@ -94,6 +104,38 @@ macro_rules! scalar {
 scalar!(Real, f64, Real, real);
 scalar!(Int, i32, Integer, integer);
 scalar!(Bool, bool, Boolean, boolean);
+
+impl Handle for Str {
+    const TYPE: VarType = VarType::String;
+    fn scalar_names(name: &str) -> Vec<String> {
+        vec![name.to_string()]
+    }
+    fn at(slot: usize) -> Self {
+        Str(slot)
+    }
+}
+/// A literal start value: `Input(start "")`.
+impl StartValue<Str> for &'static str {
+    fn starts(&self) -> Vec<Start> {
+        vec![Start::String((*self).into())]
+    }
+}
+/// The start value of a `Parameter(p.path)` row whose field is a `String`.
+impl StartValue<Str> for String {
+    fn starts(&self) -> Vec<Start> {
+        vec![Start::String(self.as_str().into())]
+    }
+}
+impl VarValue<Str> for String {
+    #[inline]
+    fn get(values: &Values, h: Str) -> Self {
+        values.string[h.0].clone()
+    }
+    #[inline]
+    fn put(&self, values: &mut Values, h: Str) {
+        values.string[h.0].clone_from(self);
+    }
+}
 
 /// The handle `$h<N>` to N scalars of Rust type `$t` in store `$store`, `x[1]..x[N]`, held as
 /// `[$t; N]`.

@@ -9,7 +9,7 @@ use fmi_sys::fmi2 as sys;
 use serde::{Deserialize, Serialize};
 use std::any::TypeId;
 use std::collections::HashMap;
-use std::ffi::CString;
+use std::ffi::{c_char, CString};
 
 /// The largest |startTime| and |stopTime| `fmi2SetupExperiment` accepts [s]. The sensors count a
 /// sample as due within a tolerance relative to |t| (1e-10·|t|, capped at a thousandth of the
@@ -49,9 +49,10 @@ const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 /// Byte format of a serialised FMU state: magic (8 bytes), format version (u16 LE), CRC-32 of
 /// the payload (u32 LE), then the payload (postcard). Version 2 added the checksum: a state
 /// whose bytes were altered (a flipped bit, a rewritten state field, bytes appended) is refused
-/// instead of restored.
+/// instead of restored. Version 3 added the String values (`Values::string`, after the
+/// Booleans); states of earlier versions are refused as of another format version.
 const STATE_MAGIC: &[u8; 8] = b"ADCSST\x00\x01";
-pub const STATE_FORMAT_VERSION: u16 = 2;
+pub const STATE_FORMAT_VERSION: u16 = 3;
 /// Bytes before the payload: magic, version, checksum.
 const STATE_HEADER_LEN: usize = 14;
 
@@ -179,6 +180,10 @@ pub struct Instance<M: Model> {
     /// foreign or other instance's state is refused without being dereferenced; dropping the
     /// instance (`fmi2FreeInstance`) frees every state left.
     states: HashMap<usize, Box<Snapshot>>,
+    /// The texts the last `fmi2GetString` handed out, as C strings: its pointers stay valid until
+    /// the next `fmi2GetString` on this instance or `fmi2FreeInstance` (FMI 2.0: the importer
+    /// copies what it keeps).
+    strings_handed_out: Vec<CString>,
 }
 
 // The importer's environment pointer is only handed back to its own logger.
@@ -224,6 +229,7 @@ impl<M: Model> Instance<M> {
             set_up: false,
             real_outputs,
             states: HashMap::new(),
+            strings_handed_out: Vec::new(),
         };
         inst.set_default_logging(logging_on);
         inst
@@ -517,6 +523,71 @@ impl<M: Model> Instance<M> {
         st
     }
 
+    /// `fmi2GetString`: a pointer to each value's text in `out`, valid until the next
+    /// `fmi2GetString` on this instance (the texts of the previous call are dropped now) or
+    /// `fmi2FreeInstance`. A text with a NUL (only a model can write one: the setters refuse it)
+    /// is handed out up to it, as a C string reads it.
+    pub fn get_string(&mut self, vrs: &[u32], out: &mut [*const c_char]) -> Status {
+        let st = self.refresh_for_get();
+        if st >= Status::Error {
+            return st;
+        }
+        self.strings_handed_out.clear();
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let i = match self.lookup("fmi2GetString", vr, VarType::String) {
+                Ok(i) => i,
+                Err(s) => return s,
+            };
+            let text = &self.values.string[self.decl.vars[i].slot];
+            let c_text = CString::new(text.as_str()).unwrap_or_else(|e| {
+                let before_nul = e.nul_position();
+                let mut bytes = e.into_vec();
+                bytes.truncate(before_nul);
+                CString::new(bytes).expect("no NUL before the first one")
+            });
+            // the CString's heap buffer does not move when the vector grows
+            *o = c_text.as_ptr();
+            self.strings_handed_out.push(c_text);
+        }
+        st
+    }
+
+    /// `fmi2SetString`, each value given as the bytes of its C string (`None`: a null pointer).
+    /// Each is checked as [`crate::model::check_string_value`] says, after the type and the
+    /// state; the first refused value answers `fmi2Error` with a message naming it (the values
+    /// before it are set).
+    pub fn set_string(&mut self, vrs: &[u32], vals: &[Option<&[u8]>]) -> Status {
+        for (k, (&vr, &bytes)) in vrs.iter().zip(vals).enumerate() {
+            if let Err(s) = self.set_string_checked(k, vr, bytes) {
+                return s;
+            }
+        }
+        Status::Ok
+    }
+
+    fn set_string_checked(&mut self, k: usize, vr: u32, bytes: Option<&[u8]>) -> Result<(), Status> {
+        let i = self.lookup("fmi2SetString", vr, VarType::String)?;
+        self.check_settable("fmi2SetString", i)?;
+        let v = &self.decl.vars[i];
+        let Some(bytes) = bytes else {
+            let msg = format!(
+                "fmi2SetString: value[{k}] for \"{}\" (vr {vr}) is a null pointer; a String value is a NUL-terminated \
+                 string (\"\" for an empty one)",
+                v.name
+            );
+            return Err(self.fail(&msg));
+        };
+        let text = match crate::model::check_string_value::<M>(&self.vars, v, bytes) {
+            Ok(text) => text,
+            Err(why) => return Err(self.fail(&format!("fmi2SetString: {why}"))),
+        };
+        let slot = v.slot;
+        self.values.string[slot].clear();
+        self.values.string[slot].push_str(text);
+        self.touched();
+        Ok(())
+    }
+
     /// Whether variable `i` may be set in the current state (FMI 2.0, table of section 4.2.4).
     fn check_settable(&mut self, fn_name: &str, i: usize) -> Result<(), Status> {
         let v = &self.decl.vars[i];
@@ -745,7 +816,8 @@ impl<M: Model> Instance<M> {
     /// table, a state of the state machine an FMU state can be taken in (a model that is set up
     /// in the stepping states), times as `fmi2SetupExperiment` and `fmi2DoStep` allow them, and
     /// every parameter and input value as the setters allow it (finite, declared min/max, the
-    /// model's `check_value`), every Real output finite (the output guard).
+    /// model's `check_value`; a String at most `MAX_STRING_BYTES` bytes, no NUL, the model's
+    /// `check_string`), every Real output finite (the output guard).
     pub fn check_snapshot(&self, s: &Snapshot) -> Result<(), String> {
         if s.guid != self.guid {
             return Err(format!(
@@ -756,8 +828,16 @@ impl<M: Model> Instance<M> {
         if s.values.real.len() != self.values.real.len()
             || s.values.integer.len() != self.values.integer.len()
             || s.values.boolean.len() != self.values.boolean.len()
+            || s.values.string.len() != self.values.string.len()
         {
-            return Err("the state's value table does not match this FMU".into());
+            let counts =
+                |v: &Values| format!("{}, {}, {}, {}", v.real.len(), v.integer.len(), v.boolean.len(), v.string.len());
+            return Err(format!(
+                "the state's value table does not match this FMU: it has {} Real, Integer, Boolean and String \
+                 values, this FMU {}",
+                counts(&s.values),
+                counts(&self.values)
+            ));
         }
         let stepping = matches!(s.state, State::StepComplete | State::Terminated);
         if s.state == State::Fatal || (stepping && !s.set_up) {
@@ -781,6 +861,13 @@ impl<M: Model> Instance<M> {
                 VarType::Real => s.values.real[v.slot],
                 VarType::Integer => s.values.integer[v.slot] as f64,
                 VarType::Boolean => continue,
+                VarType::String => {
+                    if matches!(v.causality, Causality::Parameter | Causality::Input) {
+                        let text = s.values.string[v.slot].as_bytes();
+                        crate::model::check_string_value::<M>(&self.vars, v, text)?;
+                    }
+                    continue;
+                }
             };
             match v.causality {
                 Causality::Parameter | Causality::Input => crate::model::check_scalar::<M>(&self.vars, v, x)?,

@@ -18,7 +18,7 @@ pub mod table;
 pub mod vars;
 
 pub use fmi_sys;
-pub use handles::{Bool, Handle, Int, IntVec, Real, RealMat, RealVec, StartValue, VarValue};
+pub use handles::{Bool, Handle, Int, IntVec, Real, RealMat, RealVec, StartValue, Str, VarValue};
 pub use model::{decode, encode, InstantiateContext, Log, Model, StepStatus};
 pub use model_description::ModelInfo;
 pub use table::{check_table, choose, params_from_named, NamedValue, VarTable};
@@ -28,7 +28,7 @@ pub use vars::{Attr, Causality, Declarations, Values};
 pub mod prelude {
     pub use crate::{
         choose, decode, encode, export_fmi2, variables, Bool, InstantiateContext, Int, IntVec, Log, Model, ModelInfo,
-        Real, RealMat, RealVec, Values, VarTable,
+        Real, RealMat, RealVec, Str, Values, VarTable,
     };
 }
 
@@ -142,9 +142,9 @@ macro_rules! export_fmi2 {
                 c: sys::fmi2Component,
                 vr: *const u32,
                 n: usize,
-                _v: *mut sys::fmi2String,
+                v: *mut sys::fmi2String,
             ) -> sys::fmi2Status {
-                ffi::strings::<M>(c, Call::GetValues, "fmi2GetString", vr, n)
+                ffi::get_string::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -178,9 +178,9 @@ macro_rules! export_fmi2 {
                 c: sys::fmi2Component,
                 vr: *const u32,
                 n: usize,
-                _v: *const sys::fmi2String,
+                v: *const sys::fmi2String,
             ) -> sys::fmi2Status {
-                ffi::strings::<M>(c, Call::SetValues, "fmi2SetString", vr, n)
+                ffi::set_string::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(

@@ -3,7 +3,7 @@
 
 use crate::model_description::{ModelInfo, LOG_EVENTS, LOG_STATUS_WARNING};
 use crate::table::VarTable;
-use crate::vars::{ScalarVariable, Values};
+use crate::vars::{shown_text, ScalarVariable, Values, MAX_STRING_BYTES};
 use std::path::PathBuf;
 
 /// Status a model call can report besides failure.
@@ -62,6 +62,15 @@ pub trait Model: Sized + Send + 'static {
         Ok(())
     }
 
+    /// Checks one String value being set (`fmi2SetString`, a restored FMU state,
+    /// [`crate::params_from_named`]) for variable `name`, after the layer's own checks (UTF-8,
+    /// at most [`MAX_STRING_BYTES`] bytes, no NUL). Answer only the reason of a refusal, what is
+    /// allowed (`"a TLE line is 69 characters, this one has 12"`): the layer's message names
+    /// the variable and the value (cut short when long) before it.
+    fn check_string(_vars: &Self::Vars, _name: &str, _value: &str) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Reads parameters and inputs, validates them, builds the physics and writes every
     /// output at `t_start`. Called at `fmi2ExitInitializationMode` and when outputs are read
     /// during initialization mode.
@@ -96,6 +105,30 @@ pub(crate) fn check_scalar<M: Model>(vars: &M::Vars, v: &ScalarVariable, x: f64)
         Some(why) => Err(why),
         None => M::check_value(vars, &v.name, x),
     }
+}
+
+/// The checks of one String value being set for variable `v`, given as the bytes an importer
+/// passed: at most [`MAX_STRING_BYTES`] bytes, no NUL (a C string ends there: only a value not
+/// set through `fmi2SetString` can hold one), UTF-8, then the model's own
+/// [`Model::check_string`]; the value as text, or the reason of a refusal, which names the
+/// variable, the value (cut short when long) and what is allowed.
+pub(crate) fn check_string_value<'a, M: Model>(
+    vars: &M::Vars,
+    v: &ScalarVariable,
+    bytes: &'a [u8],
+) -> Result<&'a str, String> {
+    let refused = |why: String| format!("\"{}\" = {} refused: {why}", v.name, shown_text(bytes));
+    if bytes.len() > MAX_STRING_BYTES {
+        return Err(refused(format!("{} bytes; a String value is at most {MAX_STRING_BYTES} bytes", bytes.len())));
+    }
+    if let Some(k) = bytes.iter().position(|&b| b == 0) {
+        return Err(refused(format!("NUL character at byte {k}; a String value has none")));
+    }
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        refused(format!("not valid UTF-8 from byte {} on; a String value is UTF-8 text", e.valid_up_to()))
+    })?;
+    M::check_string(vars, &v.name, text).map_err(refused)?;
+    Ok(text)
 }
 
 /// Serialises a model part with the layer's byte format (postcard: fixed, portable, f64 bit-exact).

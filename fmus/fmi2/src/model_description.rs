@@ -108,10 +108,13 @@ pub fn guid(info: &ModelInfo, decl: &Declarations) -> String {
 }
 
 fn attr_start(v: &ScalarVariable) -> Option<String> {
-    v.start.map(|s| match s {
-        Start::Real(x) => fmt_real(x),
+    v.start.as_ref().map(|s| match s {
+        Start::Real(x) => fmt_real(*x),
         Start::Integer(i) => i.to_string(),
         Start::Boolean(b) => b.to_string(),
+        // escaped by quick-xml (`&`, `<`, `>`, quotes); control characters are refused when
+        // the variable is declared
+        Start::String(text) => text.to_string(),
     })
 }
 
@@ -251,8 +254,8 @@ fn write_model_variables(w: &mut Xml, decl: &Declarations) {
     put(w, Event::End(BytesEnd::new("ModelVariables")));
 }
 
-/// The type element of a `<ScalarVariable>` (`<Real>`, `<Integer>`, `<Boolean>`): start, unit,
-/// display unit, min and max where given.
+/// The type element of a `<ScalarVariable>` (`<Real>`, `<Integer>`, `<Boolean>`, `<String>`):
+/// start, unit, display unit, min and max where given (a String has a start only).
 fn type_element(v: &ScalarVariable) -> BytesStart<'static> {
     let mut t = BytesStart::new(v.var_type.name());
     if let Some(s) = attr_start(v) {

@@ -8,8 +8,8 @@
 //! the handles struct, the checked get/set, `read_params` and `write_outputs`.
 
 use crate::field_paths::field_paths;
-use crate::model::{check_scalar, Model};
-use crate::vars::{Causality, Declarations, Values, VarType};
+use crate::model::{check_scalar, check_string_value, Model};
+use crate::vars::{shown_text, Causality, Declarations, Values, VarType};
 use serde::Serialize;
 use std::fmt::{self, Debug};
 
@@ -40,31 +40,36 @@ pub fn choose<T: Copy>(code: i32, options: &[(T, &str)]) -> Result<T, String> {
 }
 
 /// A value given for a variable by name, in the type of the FMI setter it goes through
-/// (`fmi2SetReal`, `fmi2SetInteger`, `fmi2SetBoolean`): an importer picks the setter by the
-/// variable's declared type.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// (`fmi2SetReal`, `fmi2SetInteger`, `fmi2SetBoolean`, `fmi2SetString`): an importer picks the
+/// setter by the variable's declared type.
+#[derive(Clone, Debug, PartialEq)]
 pub enum NamedValue {
     Real(f64),
     Integer(i32),
     Boolean(bool),
+    String(String),
 }
 
 impl NamedValue {
-    fn var_type(self) -> VarType {
+    fn var_type(&self) -> VarType {
         match self {
             NamedValue::Real(_) => VarType::Real,
             NamedValue::Integer(_) => VarType::Integer,
             NamedValue::Boolean(_) => VarType::Boolean,
+            NamedValue::String(_) => VarType::String,
         }
     }
 }
 
+/// As messages show the value: numbers and booleans plain, a String quoted and cut short when
+/// long ([`shown_text`]).
 impl fmt::Display for NamedValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             NamedValue::Real(x) => write!(f, "{x}"),
             NamedValue::Integer(x) => write!(f, "{x}"),
             NamedValue::Boolean(x) => write!(f, "{x}"),
+            NamedValue::String(text) => f.write_str(&shown_text(text.as_bytes())),
         }
     }
 }
@@ -75,14 +80,16 @@ impl fmt::Display for NamedValue {
 /// its enum). Names are scalar names (`kp[2]`, `J[1,3]`). A setting is refused, with a message
 /// naming the variable, the value and what is allowed, when the setter would refuse it (no
 /// such variable, a value of another type, not finite, outside the declared min/max, refused by
-/// [`Model::check_value`]) and when the variable is not a parameter (inputs and outputs fill no
-/// parameter).
+/// [`Model::check_value`]; a String longer than [`crate::vars::MAX_STRING_BYTES`] bytes, with a
+/// NUL, or refused by [`Model::check_string`]) and when the variable is not a parameter (inputs
+/// and outputs fill no parameter).
 pub fn params_from_named<M: Model>(settings: &[(&str, NamedValue)]) -> Result<<M::Vars as VarTable>::Params, String> {
     let unit = M::info().model_identifier;
     let mut d = Declarations::default();
     let vars = M::Vars::declare(&mut d);
     let mut values = d.initial_values();
-    for &(name, value) in settings {
+    for (name, value) in settings {
+        let name = *name;
         let Some(v) = d.by_name(name) else {
             let hint = match d.vars.iter().find(|v| v.name.starts_with(&format!("{name}["))) {
                 Some(first) => format!(" (\"{name}\" is an array: give its elements, \"{}\" and on)", first.name),
@@ -105,14 +112,18 @@ pub fn params_from_named<M: Model>(settings: &[(&str, NamedValue)]) -> Result<<M
         }
         match value {
             NamedValue::Real(x) => {
-                check_scalar::<M>(&vars, v, x)?;
-                values.real[v.slot] = x;
+                check_scalar::<M>(&vars, v, *x)?;
+                values.real[v.slot] = *x;
             }
             NamedValue::Integer(x) => {
-                check_scalar::<M>(&vars, v, x as f64)?;
-                values.integer[v.slot] = x;
+                check_scalar::<M>(&vars, v, *x as f64)?;
+                values.integer[v.slot] = *x;
             }
-            NamedValue::Boolean(x) => values.boolean[v.slot] = x,
+            NamedValue::Boolean(x) => values.boolean[v.slot] = *x,
+            NamedValue::String(text) => {
+                check_string_value::<M>(&vars, v, text.as_bytes())?;
+                values.string[v.slot].clone_from(text);
+            }
         }
     }
     vars.read_params(&values)
@@ -160,9 +171,11 @@ where
 /// }
 /// ```
 ///
-/// - The handle type (`Real`, `RealVec<N>`, `RealMat<R, C>`, `Int`, `IntVec<N>`, `Bool`) is the
-///   FMI type and the shape: `x[1]..x[N]`, `A[1,1]..A[R,C]` row-major. The value references
-///   and slots follow the table order.
+/// - The handle type (`Real`, `RealVec<N>`, `RealMat<R, C>`, `Int`, `IntVec<N>`, `Bool`, `Str`)
+///   is the FMI type and the shape: `x[1]..x[N]`, `A[1,1]..A[R,C]` row-major. The value
+///   references and slots follow the table order. A `Str` row fills a `String` field
+///   (`tle1: Str = "orbit_tle_line1", Parameter(p.orbit.tle_line1), "…";`) or takes a literal
+///   start (`Input(start "")`); it has no unit, display, min or max, and no `via` conversion.
 /// - `Input(start V)`, `Local(start V)`, `Parameter(start V)`: the start value `V`, any Rust
 ///   value [`StartValue`](crate::StartValue) converts (`f64`, arrays, `Vector3`, `Matrix3`, …).
 /// - `Parameter(p.path)`: fills `p.path` of the parameters (nested fields allowed); its start

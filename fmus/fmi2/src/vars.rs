@@ -8,20 +8,51 @@
 use crate::handles::Handle;
 use serde::{Deserialize, Serialize};
 
+/// The FMI 2.0 type of a scalar variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum VarType {
     Real,
     Integer,
     Boolean,
+    /// Text: UTF-8, at most [`MAX_STRING_BYTES`] bytes, no NUL (`fmi2SetString` takes C strings).
+    String,
 }
 
 impl VarType {
+    /// The type's name in the model description and in messages (`Real`, …, `String`).
     pub fn name(self) -> &'static str {
         match self {
             VarType::Real => "Real",
             VarType::Integer => "Integer",
             VarType::Boolean => "Boolean",
+            VarType::String => "String",
         }
+    }
+}
+
+/// The longest String value accepted, in bytes of UTF-8 (without the terminating NUL): by
+/// `fmi2SetString`, in a restored FMU state, by [`crate::params_from_named`] and as a declared
+/// start value. Enough for any line of text a unit takes (a TLE line is 69 characters) while
+/// refusing what is clearly no such value (a file's contents passed by mistake).
+pub const MAX_STRING_BYTES: usize = 4096;
+
+/// How many characters of a String value messages show before they cut it short.
+const SHOWN_CHARS: usize = 80;
+
+/// A String value (the bytes an importer passed, UTF-8 or not) as messages show it: quoted and
+/// escaped like Rust's `{:?}` (`"1 25544U …"`, a newline as `\n`), bytes that are not UTF-8 as
+/// U+FFFD; a value longer than 80 characters is cut there and followed by an ellipsis and its
+/// length (`"xxxx…xx"… (5000 bytes)`). Reads at most the first 320 bytes of a long value.
+pub fn shown_text(bytes: &[u8]) -> String {
+    // 80 characters take at most 4 bytes each; a character cut at the end of the head lies
+    // beyond the 80th and is not shown
+    let head_len = bytes.len().min(4 * SHOWN_CHARS);
+    let head = String::from_utf8_lossy(&bytes[..head_len]);
+    let cut = head.char_indices().nth(SHOWN_CHARS).map_or(head.len(), |(k, _)| k);
+    if cut == head.len() && head_len == bytes.len() {
+        format!("{head:?}")
+    } else {
+        format!("{:?}… ({} bytes)", &head[..cut], bytes.len())
     }
 }
 
@@ -64,11 +95,13 @@ impl Variability {
 }
 
 /// A start value, in the variable's own type.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Start {
     Real(f64),
     Integer(i32),
     Boolean(bool),
+    /// A String's start value.
+    String(std::sync::Arc<str>),
 }
 
 /// One scalar variable as it appears in the model description.
@@ -202,12 +235,16 @@ impl std::fmt::Display for Num {
     }
 }
 
-/// The values of all variables of one instance, one vector per type, indexed by slot.
+/// The values of all variables of one instance, one vector per type, indexed by slot. Part of
+/// the serialised FMU state (`STATE_FORMAT_VERSION` in `instance.rs`): a field added here is a
+/// new format version.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Values {
     pub real: Vec<f64>,
     pub integer: Vec<i32>,
     pub boolean: Vec<bool>,
+    /// The String values (format version 3 on).
+    pub string: Vec<String>,
 }
 
 /// Optional attributes of a declaration.
@@ -255,6 +292,7 @@ pub struct Declarations {
     n_real: usize,
     n_int: usize,
     n_bool: usize,
+    n_string: usize,
 }
 
 impl Declarations {
@@ -271,6 +309,7 @@ impl Declarations {
             VarType::Real => &mut self.n_real,
             VarType::Integer => &mut self.n_int,
             VarType::Boolean => &mut self.n_bool,
+            VarType::String => &mut self.n_string,
         };
         let slot = *counter;
         *counter += 1;
@@ -312,9 +351,12 @@ impl Declarations {
         if let Some(s) = &start {
             assert_eq!(s.len(), names.len(), "{name}: start needs {} values", names.len());
         }
+        if H::TYPE == VarType::String {
+            check_string_declaration(name, start.as_deref(), &a);
+        }
         let mut first = None;
         for (k, n) in names.into_iter().enumerate() {
-            let slot = self.push(n, H::TYPE, c, start.as_ref().map(|s| s[k]), a, d);
+            let slot = self.push(n, H::TYPE, c, start.as_ref().map(|s| s[k].clone()), a, d);
             first.get_or_insert(slot);
         }
         H::at(first.expect("a handle has at least one scalar"))
@@ -322,13 +364,18 @@ impl Declarations {
 
     /// The value store with every start value in place (outputs start at zero/false).
     pub fn initial_values(&self) -> Values {
-        let mut v =
-            Values { real: vec![0.0; self.n_real], integer: vec![0; self.n_int], boolean: vec![false; self.n_bool] };
+        let mut v = Values {
+            real: vec![0.0; self.n_real],
+            integer: vec![0; self.n_int],
+            boolean: vec![false; self.n_bool],
+            string: vec![String::new(); self.n_string],
+        };
         for sv in &self.vars {
-            match sv.start {
-                Some(Start::Real(x)) => v.real[sv.slot] = x,
-                Some(Start::Integer(x)) => v.integer[sv.slot] = x,
-                Some(Start::Boolean(x)) => v.boolean[sv.slot] = x,
+            match &sv.start {
+                Some(Start::Real(x)) => v.real[sv.slot] = *x,
+                Some(Start::Integer(x)) => v.integer[sv.slot] = *x,
+                Some(Start::Boolean(x)) => v.boolean[sv.slot] = *x,
+                Some(Start::String(x)) => v.string[sv.slot] = x.to_string(),
                 None => {}
             }
         }
@@ -346,9 +393,45 @@ impl Declarations {
     }
 }
 
+/// What a String declaration may not have: a unit, display unit, min or max (the model
+/// description has no such attributes for a String), and a start value that no setter would
+/// take (longer than [`MAX_STRING_BYTES`]) or that the model description cannot carry exactly
+/// (control characters: XML has no NUL, and reads a newline or tab in an attribute as a space).
+fn check_string_declaration(name: &str, start: Option<&[Start]>, a: &Attr) {
+    assert!(
+        a.unit.is_none() && a.display_unit.is_none() && a.min.is_none() && a.max.is_none(),
+        "{name}: a String variable has no unit, display unit, min or max"
+    );
+    for s in start.into_iter().flatten() {
+        let Start::String(text) = s else { panic!("{name}: the start value of a String variable is {s:?}") };
+        assert!(
+            text.len() <= MAX_STRING_BYTES && !text.chars().any(char::is_control),
+            "{name}: start value {} refused: at most {MAX_STRING_BYTES} bytes and no control characters",
+            shown_text(text.as_bytes())
+        );
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Short values are shown whole and quoted; long ones cut after 80 characters (also when
+    /// they are multi-byte or not UTF-8) with an ellipsis and their length in bytes.
+    #[test]
+    fn string_values_are_shown_quoted_and_cut_short() {
+        assert_eq!(shown_text(b"1 25544U"), "\"1 25544U\"");
+        assert_eq!(shown_text(b"a\"b\n"), "\"a\\\"b\\n\"");
+        assert_eq!(shown_text(b"ab\xffc"), "\"ab\u{fffd}c\"");
+        let x80 = "x".repeat(80);
+        assert_eq!(shown_text(x80.as_bytes()), format!("\"{x80}\""));
+        assert_eq!(shown_text("x".repeat(5000).as_bytes()), format!("\"{x80}\"… (5000 bytes)"));
+        let snow = "☃".repeat(81);
+        assert_eq!(shown_text(snow.as_bytes()), format!("\"{}\"… (243 bytes)", "☃".repeat(80)));
+        let four = "𝄞".repeat(81);
+        assert_eq!(shown_text(four.as_bytes()), format!("\"{}\"… (324 bytes)", "𝄞".repeat(80)));
+        assert_eq!(shown_text(&[0xff; 100]), format!("\"{}\"… (100 bytes)", "\u{fffd}".repeat(80)));
+    }
 
     /// Truth: Rust's `{}` of 5e-324, 1e308 and -1.5e-30; the same doubles after the rewrite; an
     /// integer that is no double's `{}` text, short numbers, exponents and words untouched.

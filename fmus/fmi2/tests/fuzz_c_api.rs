@@ -9,7 +9,10 @@
 //!   `stepFinished`/environment that the FMU must never call or use);
 //! - set-up, initialisation, steps (sizes 0, negative, 1e-16, NaN, inf, ..., and communication
 //!   points off the instance's time), terminate, reset, get and set of every type with valid,
-//!   wrong-type and unknown value references and values incl. NaN, inf, huge, denormal;
+//!   wrong-type and unknown value references and values incl. NaN, inf, huge, denormal, and for
+//!   String variables texts of random length up to past the 4096-byte limit, bytes that are not
+//!   UTF-8 and null strings (a unit without String variables answers every String call that
+//!   names a value with an unknown or wrong-type value reference);
 //! - FMU states: get (new, reused, over a foreign pointer), set, free, size, serialise into
 //!   exact, short, long and null buffers, deserialise stored, truncated, extended, bit-flipped
 //!   and random bytes;
@@ -83,11 +86,13 @@ const LOG_CATEGORIES: [&str; 5] = ["logEvents", "logStatusWarning", "logStatusEr
 /// Parameters that set how much work one step does (samples, internal steps): tiny values are
 /// only drawn in extreme mode.
 const WORK_PARAMETERS: [&str; 3] = ["mag_period", "st_period", "h_max_internal"];
-/// Serialised state: "ADCSST\0\x01", format version 2 (u16 LE), the CRC-32 of the payload (u32
+/// Serialised state: "ADCSST\0\x01", format version 3 (u16 LE), the CRC-32 of the payload (u32
 /// LE), then the payload, postcard of the snapshot, whose first fields are the GUID (varint
 /// length + bytes) and the state (varint variant). Any altered byte must be refused.
 const STATE_MAGIC: &[u8; 8] = b"ADCSST\x00\x01";
-const STATE_VERSION: u16 = 2;
+const STATE_VERSION: u16 = 3;
+/// The longest String value the FMU takes, in bytes (MAX_STRING_BYTES).
+const MAX_STRING_BYTES: usize = 4096;
 const STATE_HEADER_LEN: usize = 14;
 
 // ------------------------------------------------------------------------------------------
@@ -98,6 +103,7 @@ enum VT {
     Real,
     Integer,
     Boolean,
+    String,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,7 +120,10 @@ struct Var {
     vr: u32,
     ty: VT,
     causality: Causality,
+    /// The start value of a Real, Integer or Boolean (0 without one; 0 for a String).
     start: f64,
+    /// The start value of a String ("" without one).
+    start_text: String,
     min: Option<f64>,
     max: Option<f64>,
 }
@@ -203,14 +212,16 @@ fn parse_vars(xml: &str) -> (String, Vec<Var>) {
             "Real" => VT::Real,
             "Integer" => VT::Integer,
             "Boolean" => VT::Boolean,
+            "String" => VT::String,
             other => panic!("unexpected variable type {other}"),
         };
         let num = |a: &str| t.attribute(a).map(|s| s.parse::<f64>().expect("number"));
         let start = match (ty, t.attribute("start")) {
             (VT::Boolean, Some(s)) => (s == "true") as i32 as f64,
+            (VT::String, _) | (_, None) => 0.0,
             (_, Some(_)) => num("start").unwrap(),
-            (_, None) => 0.0,
         };
+        let start_text = if ty == VT::String { t.attribute("start").unwrap_or("").to_string() } else { String::new() };
         vars.push(Var {
             name: sv.attribute("name").unwrap().to_string(),
             vr: sv.attribute("valueReference").unwrap().parse().unwrap(),
@@ -222,6 +233,7 @@ fn parse_vars(xml: &str) -> (String, Vec<Var>) {
                 _ => Causality::Other,
             },
             start,
+            start_text,
             min: num("min"),
             max: num("max"),
         });
@@ -432,6 +444,21 @@ enum RealSel {
     Bits(u64),
 }
 
+/// A String value for `fmi2SetString`.
+#[derive(Clone, Debug)]
+enum StrSel {
+    /// The variable's start value.
+    Start,
+    /// Text of printable characters, any script.
+    Text(String),
+    /// `len` bytes of ASCII, around the limit of 4096 and past it.
+    Len(usize),
+    /// Bytes without NUL, mostly not UTF-8.
+    Bytes(Vec<u8>),
+    /// A null pointer in the array of strings.
+    Null,
+}
+
 #[derive(Clone, Copy, Debug)]
 enum IntSel {
     Start,
@@ -556,10 +583,10 @@ enum Op {
         items: Vec<(VrSel, i32)>,
         nulls: Nulls,
     },
-    Strings {
+    SetString {
         t: Tgt,
-        set: bool,
-        n: usize,
+        items: Vec<(VrSel, StrSel)>,
+        nulls: Nulls,
     },
     DoStep {
         t: Tgt,
@@ -672,6 +699,25 @@ fn real_sel() -> impl Strategy<Value = RealSel> {
         4 => (0.0..=1.0f64).prop_map(RealSel::Frac),
         3 => any::<Index>().prop_map(RealSel::Special),
         1 => any::<u64>().prop_map(RealSel::Bits),
+    ]
+}
+
+fn str_sel() -> impl Strategy<Value = StrSel> {
+    prop_oneof![
+        4 => Just(StrSel::Start),
+        4 => "\\PC{0,80}".prop_map(StrSel::Text),
+        2 => prop_oneof![
+            Just(0usize),
+            Just(69),
+            Just(MAX_STRING_BYTES - 1),
+            Just(MAX_STRING_BYTES),
+            Just(MAX_STRING_BYTES + 1),
+            MAX_STRING_BYTES - 8..MAX_STRING_BYTES + 8,
+            0usize..20_000,
+        ]
+        .prop_map(StrSel::Len),
+        2 => proptest::collection::vec(1u8..=255, 1..40).prop_map(StrSel::Bytes),
+        1 => Just(StrSel::Null),
     ]
 }
 
@@ -810,7 +856,7 @@ fn instantiate_op() -> impl Strategy<Value = Op> {
 /// Long on purpose: the weights of all the operations form one table, so that they can be
 /// read and tuned against each other (the strategies only it uses are defined first).
 fn op() -> BoxedStrategy<Op> {
-    let vt = prop_oneof![Just(VT::Real), Just(VT::Integer), Just(VT::Boolean)];
+    let vt = prop_oneof![3 => Just(VT::Real), 3 => Just(VT::Integer), 3 => Just(VT::Boolean), 1 => Just(VT::String)];
     let cat = prop_oneof![
         6 => (0usize..5).prop_map(Cat::Known),
         1 => prop_oneof![Just("logAll".to_string()), Just(String::new()), Just("%s%n%n".to_string()), "[ -~]{0,12}"].prop_map(Cat::Unknown),
@@ -896,7 +942,12 @@ fn op() -> BoxedStrategy<Op> {
                 .prop_map(|(t, items, nulls)| Op::SetBoolean { t, items, nulls })
                 .boxed(),
         ),
-        (1, (tgt(), any::<bool>(), 0usize..3).prop_map(|(t, set, n)| Op::Strings { t, set, n }).boxed()),
+        (
+            2,
+            (tgt(), proptest::collection::vec((vr_sel(true), str_sel()), 0..4), nulls())
+                .prop_map(|(t, items, nulls)| Op::SetString { t, items, nulls })
+                .boxed(),
+        ),
         (
             12,
             (tgt(), at, step_size(), any::<bool>())
@@ -1653,6 +1704,26 @@ impl Harness {
                             }
                         }
                     }
+                    VT::String => {
+                        let mut out: Vec<sys::fmi2String> = vec![null(); n];
+                        let o = if matches!(nulls, Nulls::Values) { null_mut() } else { out.as_mut_ptr() };
+                        let st = unsafe { api.fmi2GetString(p.c, vr_ptr, n, o) };
+                        if self.post(&p, &what, st, expect)? && n > 0 {
+                            // each a C string of UTF-8 text (read now: valid until the next fmi2GetString)
+                            for (&vr, &ptr) in vr.iter().zip(&out) {
+                                if ptr.is_null() {
+                                    return self.fail(format!("{what} gave a null string for vr {vr}"));
+                                }
+                                let bytes = unsafe { std::ffi::CStr::from_ptr(ptr) }.to_bytes();
+                                if std::str::from_utf8(bytes).is_err() {
+                                    return self.fail(format!(
+                                        "{what} gave for vr {vr} {} bytes that are not UTF-8",
+                                        bytes.len()
+                                    ));
+                                }
+                            }
+                        }
+                    }
                 }
             }
             Op::SetReal { t, items, nulls } => {
@@ -1726,24 +1797,40 @@ impl Harness {
                 let st = unsafe { api.fmi2SetBoolean(p.c, a, vr.len(), b) };
                 self.post(&p, &format!("fmi2SetBoolean({vr:?}, {vals:?}, {nulls:?})"), st, expect)?;
             }
-            Op::Strings { t, set: is_set, n } => {
-                let p = self.pre(t, if is_set { Kind::SetValues } else { Kind::GetValues });
-                let vr = vec![0u32; n];
-                let x = CString::new("x").unwrap();
-                let mut vals: Vec<sys::fmi2String> = vec![if is_set { x.as_ptr() } else { null() }; n];
-                let st = unsafe {
-                    if is_set {
-                        api.fmi2SetString(p.c, vr.as_ptr(), n, vals.as_ptr())
-                    } else {
-                        api.fmi2GetString(p.c, vr.as_ptr(), n, vals.as_mut_ptr())
-                    }
-                };
-                self.post(
-                    &p,
-                    &format!("fmi2{}String(n = {n})", if is_set { "Set" } else { "Get" }),
-                    st,
-                    set(&[if n == 0 { OK } else { ERROR }]),
-                )?;
+            Op::SetString { t, items, nulls } => {
+                let p = self.pre(t, Kind::SetValues);
+                let mut vr = vec![];
+                // the C strings (None: a null pointer) and, for the log of a failure, how each was made
+                let mut texts: Vec<Option<CString>> = vec![];
+                let mut shown = vec![];
+                let mut refused = false;
+                for (s, x) in &items {
+                    let (r, v) = self.resolve(VT::String, *s);
+                    let bytes: Option<Vec<u8>> = match x {
+                        StrSel::Start => Some(v.map_or(String::new(), |v| v.start_text.clone()).into_bytes()),
+                        StrSel::Text(text) => Some(text.clone().into_bytes()),
+                        StrSel::Len(len) => Some(vec![b'x'; *len]),
+                        StrSel::Bytes(b) => Some(b.clone()),
+                        StrSel::Null => None,
+                    };
+                    // The layer's checks: type, state, a string, at most 4096 bytes, UTF-8 (the
+                    // model's own check_string comes on top).
+                    refused |= v.is_none_or(|v| !settable(v, p.s0))
+                        || bytes.as_ref().is_none_or(|b| b.len() > MAX_STRING_BYTES || std::str::from_utf8(b).is_err());
+                    shown.push(match &bytes {
+                        Some(b) if b.len() > 40 => format!("{} bytes", b.len()),
+                        Some(b) => format!("{:?}", String::from_utf8_lossy(b)),
+                        None => "null".to_string(),
+                    });
+                    vr.push(r);
+                    texts.push(bytes.map(|b| CString::new(b).expect("no NUL in a drawn String value")));
+                }
+                let ptrs: Vec<sys::fmi2String> =
+                    texts.iter().map(|t| t.as_ref().map_or(null(), |t| t.as_ptr())).collect();
+                let expect = set_expectation(vr.len(), nulls, refused);
+                let (a, b) = null_arrays(&vr, &ptrs, nulls);
+                let st = unsafe { api.fmi2SetString(p.c, a, vr.len(), b) };
+                self.post(&p, &format!("fmi2SetString({vr:?}, {shown:?}, {nulls:?})"), st, expect)?;
             }
             Op::DoStep { t, at, h, no_prior } => {
                 let p = self.pre(t, Kind::DoStep);
@@ -2163,6 +2250,18 @@ impl Harness {
             vrs: (0..1 + arg.index(8)).map(|k| VrSel::TypedAt(arg.index(1 << 20) + 104_729 * k)).collect(),
             nulls: Nulls::None,
         };
+        // A String parameter or input set to its start value (which its unit takes), for the
+        // units that have String variables (the walk of the others stays as it was).
+        let set_start_text = |inputs: bool| Op::SetString {
+            t,
+            items: vec![(
+                if inputs { VrSel::InputAt(arg.index(1 << 20)) } else { VrSel::SettableAt(arg.index(1 << 20)) },
+                StrSel::Start,
+            )],
+            nulls: Nulls::None,
+        };
+        let strings = !self.u.of_type(VT::String).is_empty();
+        let string_inputs = self.u.vars.iter().any(|v| v.ty == VT::String && v.causality == Causality::Input);
         let h = [0.1, 0.1, 0.05, 0.2, 0.3, 1e-3, 1.0, 0.1 + x][arg.index(8)];
         let step = Op::DoStep { t, at: TSel::Exact, h, no_prior: false };
         let mut choices: Vec<Op> = match inst.state {
@@ -2242,6 +2341,16 @@ impl Harness {
             },
             S::Fatal => vec![Op::Free(t)],
         };
+        match inst.state {
+            S::Instantiated | S::Init if strings => choices.push(set_start_text(false)),
+            S::StepComplete if strings => {
+                choices.push(get(VT::String));
+                if string_inputs {
+                    choices.push(set_start_text(true));
+                }
+            }
+            _ => {}
+        }
         if inst.state == S::StepComplete && x < 0.02 {
             choices = vec![Op::Terminate(t)];
         }
