@@ -15,6 +15,8 @@ pub mod actuators;
 pub mod dynamics;
 pub mod environment;
 pub mod orbit;
+pub mod orbit_j2;
+pub mod orbit_sgp4;
 pub mod params;
 pub mod torques;
 
