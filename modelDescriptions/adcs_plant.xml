@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_plant" guid="{c40ab5d2-6709-50c7-b02a-3dc0b211bc37}" description="Spacecraft ADCS plant: rigid body with one reaction wheel, DCM kinematics, Keplerian orbit, dipole geomagnetic field, gravity gradient, residual dipole, three magnetorquers" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_plant" guid="{aa3a78b7-59f6-59e6-83d1-3ac2de65b61b}" description="Spacecraft ADCS plant: rigid body with one reaction wheel, DCM kinematics, Kepler, J2 or SGP4 orbit, dipole or IGRF-14 geomagnetic field, seed or IERS Earth, Sun, Moon and eclipse, gravity gradient, residual dipole, three magnetorquers" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -15,6 +15,9 @@
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="d">
+      <BaseUnit s="1" factor="86400"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -369,8 +372,8 @@
       <Real start="0.1" unit="A.m2" min="-1000" max="1000"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="field_model" valueReference="77" description="0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="0" max="1"/>
+    <ScalarVariable name="field_model" valueReference="77" description="0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth; 2: IGRF-14 to field_degree at the epoch&apos;s date, fixed to the Earth" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="0" max="2"/>
     </ScalarVariable>
     <!-- index 79 -->
     <ScalarVariable name="field_g10" valueReference="78" description="Dipole Gauss coefficient g10 (IGRF-13, 2020; |value| &lt;= 1e6 nT, 30 x the Earth&apos;s)" causality="parameter" variability="fixed" initial="exact">
@@ -415,6 +418,90 @@
     <!-- index 89 -->
     <ScalarVariable name="h_max_internal" valueReference="88" description="Largest internal integration step (&gt;= 1e-6 s: a 1 s step then needs 1e6 RK4 steps, the most one step may take)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.1" unit="s" min="1e-6" max="100"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="sun_N[1]" valueReference="89" description="Unit vector from the spacecraft to the Sun, inertial (Meeus&apos; low-precision series, &lt; 0.01 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="sun_N[2]" valueReference="90" description="Unit vector from the spacecraft to the Sun, inertial (Meeus&apos; low-precision series, &lt; 0.01 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="sun_N[3]" valueReference="91" description="Unit vector from the spacecraft to the Sun, inertial (Meeus&apos; low-precision series, &lt; 0.01 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="moon_N[1]" valueReference="92" description="Unit vector from the spacecraft to the Moon, inertial (Montenbruck &amp; Gill&apos;s series, &lt; 0.1 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="moon_N[2]" valueReference="93" description="Unit vector from the spacecraft to the Moon, inertial (Montenbruck &amp; Gill&apos;s series, &lt; 0.1 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="moon_N[3]" valueReference="94" description="Unit vector from the spacecraft to the Moon, inertial (Montenbruck &amp; Gill&apos;s series, &lt; 0.1 deg)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="illumination" valueReference="95" description="1 in sunlight, 0 in umbra, the visible fraction of the solar disc in penumbra (conical shadow of a spherical Earth)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="epoch_jd" valueReference="96" description="Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01; IGRF-14: 1900 to 2035, a warning after 2030)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2461034.5" unit="d" min="2415020.5" max="2488069.5"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="earth_orientation" valueReference="97" description="0: the seed&apos;s Earth (aligned with N at t = 0, uniform rotation about Z_N); 1: IERS (IAU 2006/2000A precession-nutation, Earth rotation angle, polar motion)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="dut1" valueReference="98" description="UT1 - UTC (IERS Earth)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="s" min="-1" max="1"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="polar_x" valueReference="99" description="Polar motion x_p (IERS Earth)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad" displayUnit="arcsec" min="-1e-5" max="1e-5"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="polar_y" valueReference="100" description="Polar motion y_p (IERS Earth)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="rad" displayUnit="arcsec" min="-1e-5" max="1e-5"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="field_degree" valueReference="101" description="IGRF degree, 1 to 13 (field_model = 2)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="13" min="1" max="13"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="orbit_model" valueReference="102" description="0: Kepler; 1: J2 (the elements at t = 0 osculating, integrated); 2: SGP4 from orbit_tle_line1/2" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0" min="0" max="2"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="orbit_j2" valueReference="103" description="J2 of the J2 orbit (orbit_model = 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.00108262668" unit="1" min="0" max="0.01"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="orbit_tle_line1" valueReference="104" description="Line 1 of the TLE flown by SGP4 (orbit_model = 2), 69 characters; empty: none" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="orbit_tle_line2" valueReference="105" description="Line 2 of the TLE flown by SGP4 (orbit_model = 2), 69 characters; empty: none" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="orbit_tle_max_age" valueReference="106" description="Largest |TLE epoch - epoch_jd| accepted (SGP4 degrades away from its epoch)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="30" unit="d" min="0" max="36525"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="field_unmodelled_sigma" valueReference="107" description="The field no model has (crustal, external): 1 sigma per axis of a seeded Gauss-Markov process added to the model&apos;s field; 0: none" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="T" displayUnit="nT" min="0" max="1e-5"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="field_unmodelled_tau" valueReference="108" description="Correlation time of the unmodelled field" causality="parameter" variability="fixed" initial="exact">
+      <Real start="600" unit="s" min="1" max="10000000"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="seed" valueReference="109" description="Seed of the unmodelled field; the same seed gives the same outputs bit for bit" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -461,50 +548,64 @@
       <Unknown index="44" dependencies=""/>
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
+      <Unknown index="92" dependencies=""/>
+      <Unknown index="93" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="6" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="7" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="8" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="9" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="10" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="11" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="12" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="13" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="14" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="15" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="16" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="17" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="18" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="19" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="20" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="21" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="22" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="23" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="24" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="25" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="26" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="27" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="28" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="29" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="30" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="31" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="32" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="33" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="34" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="35" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="36" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="37" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="38" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="39" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="40" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="41" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="42" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="43" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="44" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="45" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
-      <Unknown index="46" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="5" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="6" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="7" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="8" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="9" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="10" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="11" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="12" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="13" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="14" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="15" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="16" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="17" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="18" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="19" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="20" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="21" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="22" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="23" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="24" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="25" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="26" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="27" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="28" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="29" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="30" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="31" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="32" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="33" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="34" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="35" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="36" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="37" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="38" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="39" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="40" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="41" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="42" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="43" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="44" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="45" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="46" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="90" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="91" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="92" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="93" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="94" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="95" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
+      <Unknown index="96" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 97 98 99 100 101 102 103 104 105 106 107 108 109 110"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

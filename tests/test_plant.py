@@ -786,10 +786,10 @@ REFLECTION = np.diag([1.0, 1.0, -1.0])
     (dict(A0_BN=NOT_ORTHO), ["A0_BN", "not orthonormal", "1.01"]),
     (dict(A0_BN=REFLECTION), ["A0_BN", "det", "-1"]),
     (dict(mtq_max=-1.5), ["mtq_max", "-1.5"]),
-    (dict(field_model=2), ["field_model", "2"]),
+    (dict(field_model=3), ["field_model", "3"]),
     (dict(h_max_internal=0.0), ['"h_max_internal" = 0', "allowed range is [1e-6, 100]"]),
 ], ids=["e=0.2", "e=1", "e<0", "J_asym", "J_not_spd", "J_triangle", "A0_not_ortho", "A0_reflection",
-        "mtq_max<0", "field_model=2", "h_max_internal=0"])
+        "mtq_max<0", "field_model=3", "h_max_internal=0"])
 def test_bad_values_are_refused_with_a_message(plant, params, fragments):
     """Truth: ICD.md / issue 2, section 4: each problem is refused with fmi2Error (at the set
     call or at fmi2ExitInitializationMode, where whole matrices are checked) and a logged

@@ -1,13 +1,28 @@
 //! The environment at one instant (orbit position, geomagnetic field, gravity-gradient factor)
-//! as the torque models read it.
+//! as the torque models read it, and the Sun and Moon the plant outputs.
 //!
-//! The field is `adcs_core::field::DipoleField` evaluated at the Kepler position; nothing here
-//! depends on the attitude, so the integrator evaluates it once per distinct stage time.
+//! The world (issue 16, `PlantParams::world`): the orbit is Keplerian (the seed's), integrated
+//! with J2 ([`crate::orbit_j2`]) or SGP4 from a TLE ([`crate::orbit_sgp4`]); the field is one of
+//! the seed's dipoles (`adcs_core::field::DipoleField`) or IGRF-14 (`adcs_core::igrf`) at the
+//! epoch's date, fixed to the Earth; the Earth is the seed's (uniform rotation about Z_N) or the
+//! IERS Earth (`adcs_core::earth`), which turns the tilted dipole too. Nothing here depends on
+//! the attitude, so the integrator evaluates it once per distinct stage time.
+//!
+//! With the seed's world (Kepler, seed Earth, dipole) every value is computed by the same code
+//! as before the real world existed: bit for bit the same.
 
 use crate::orbit::{KeplerOrbit, OrbitState};
-use crate::params::PlantParams;
+use crate::orbit_j2::J2Orbit;
+use crate::orbit_sgp4::Sgp4Orbit;
+use crate::params::{OrbitModel, ParamError, PlantParams};
 use adcs_core::constants::MU_EARTH_M3_S2;
-use adcs_core::field::DipoleField;
+use adcs_core::earth::{EarthModel, EarthOrientation, EarthOrientationCache};
+use adcs_core::eclipse::illumination;
+use adcs_core::ephemeris::SunMoon;
+use adcs_core::field::{DipoleField, FieldModel};
+use adcs_core::igrf::Igrf;
+use adcs_core::time::Epoch;
+use adcs_core::unmodelled_field::UnmodelledField;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -26,51 +41,216 @@ pub struct Environment {
     pub b_n_t: Vector3<f64>,
 }
 
-/// Orbit and field models together.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// How the orbit is propagated.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub enum Propagator {
+    /// `orbit` of the model, Kepler's equation.
+    Kepler,
+    J2(Box<J2Orbit>),
+    Sgp4(Box<Sgp4Orbit>),
+}
+
+/// The truth's geomagnetic field.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum FieldTruth {
+    Dipole(DipoleField),
+    /// IGRF-14 at the epoch's date (the coefficients held over the run: their secular change is
+    /// < 0.3 nT a day).
+    Igrf(Box<Igrf>),
+}
+
+/// Orbit, field and Earth models together.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EnvironmentModel {
+    /// The Kepler orbit of the elements at t = 0 (flown with `orbit_model` 0; its period is the
+    /// nominal orbit period in every world).
     pub orbit: KeplerOrbit,
-    pub field: DipoleField,
+    pub propagator: Propagator,
+    pub field: FieldTruth,
+    /// The field no model has (added to `field`; none when its σ is 0).
+    pub unmodelled: UnmodelledField,
+    pub earth: EarthOrientation,
+    pub epoch: Epoch,
+    /// The two interpolation nodes of the Earth orientation in use (a cache: results do not
+    /// depend on it; not part of the state).
+    #[serde(skip)]
+    earth_cache: EarthOrientationCache,
+    /// Why the last propagation failed (SGP4: a decayed orbit), if it did; the state is held.
+    failure: Option<String>,
+    /// The last state SGP4 gave (held after a failure).
+    last_sgp4: Option<OrbitState>,
 }
 
 impl EnvironmentModel {
-    /// The models of validated parameters (`None` only for an all-zero dipole, which
-    /// validation refuses).
-    pub fn new(params: &PlantParams) -> Option<Self> {
-        let field =
-            DipoleField::new(params.field_model, params.field_g10_nt, params.field_g11_nt, params.field_h11_nt)?;
-        Some(EnvironmentModel { orbit: KeplerOrbit::new(&params.orbit), field })
+    /// The models of validated parameters; a refused orbit (J2 perigee below the surface, a
+    /// malformed or too old TLE) is refused with the variable it comes from.
+    pub fn new(params: &PlantParams) -> Result<Self, ParamError> {
+        let w = &params.world;
+        let field = match params.field_model.dipole() {
+            Some(model) => FieldTruth::Dipole(
+                DipoleField::new(model, params.field_g10_nt, params.field_g11_nt, params.field_h11_nt).ok_or_else(
+                    || ParamError {
+                        variable: "field_g10".into(),
+                        message: "field_g10, field_g11, field_h11 refused: no dipole can be formed".into(),
+                    },
+                )?,
+            ),
+            None => FieldTruth::Igrf(Box::new(w.igrf()?.0)),
+        };
+        let propagator = match w.orbit_model {
+            OrbitModel::Kepler => Propagator::Kepler,
+            OrbitModel::J2 => {
+                let orbit = J2Orbit::new(&params.orbit, w.orbit_j2, adcs_core::constants::R_EARTH_M)
+                    .map_err(|message| ParamError { variable: "orbit_j2".into(), message })?;
+                Propagator::J2(Box::new(orbit))
+            }
+            OrbitModel::Sgp4 => {
+                let orbit =
+                    Sgp4Orbit::new(&w.orbit_tle_line1, &w.orbit_tle_line2, w.epoch_jd_utc, w.orbit_tle_max_age_d)
+                        .map_err(|message| ParamError { variable: "orbit_tle_line1".into(), message })?;
+                Propagator::Sgp4(Box::new(orbit))
+            }
+        };
+        Ok(EnvironmentModel {
+            orbit: KeplerOrbit::new(&params.orbit),
+            propagator,
+            field,
+            unmodelled: w.unmodelled_field()?,
+            earth: w.earth()?,
+            epoch: w.epoch()?,
+            earth_cache: EarthOrientationCache::default(),
+            failure: None,
+            last_sgp4: None,
+        })
+    }
+
+    /// The same models as `other` (parameters, coefficients, orbit model), whatever the state of
+    /// their propagation (a restored plant's J2 orbit is at another node than a fresh one's).
+    pub fn same_model(&self, other: &EnvironmentModel) -> bool {
+        let propagators = match (&self.propagator, &other.propagator) {
+            (Propagator::Kepler, Propagator::Kepler) => true,
+            (Propagator::J2(a), Propagator::J2(b)) => a.same_model(b) && a.verify_node().is_ok(),
+            (Propagator::Sgp4(a), Propagator::Sgp4(b)) => a.spec() == b.spec(),
+            _ => false,
+        };
+        propagators
+            && self.orbit == other.orbit
+            && self.field == other.field
+            && self.unmodelled.same_model(&other.unmodelled)
+            && self.unmodelled.check_state().is_ok()
+            && self.earth == other.earth
+            && self.epoch == other.epoch
+    }
+
+    /// Why the last propagation failed, if it did (the orbit is then held where it was).
+    pub fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
     }
 
     /// The environment at `t_s`, Kepler's equation solved from a cold start.
-    pub fn at(&self, t_s: f64) -> Environment {
-        self.complete(t_s, self.orbit.state_at(t_s))
+    pub fn at(&mut self, t_s: f64) -> Environment {
+        let orbit = match self.propagated(t_s) {
+            Some(o) => o,
+            None => self.orbit.state_at(t_s),
+        };
+        self.complete(t_s, orbit)
     }
 
     /// The environment at `t_s`, Kepler's equation warm-started from `near` (same result to
     /// rounding; one Newton step instead of two or three within a 0.1 s step).
-    pub fn at_near(&self, t_s: f64, near: &Environment) -> Environment {
-        self.complete(t_s, self.orbit.state_near(t_s, &near.orbit, near.t_s))
+    pub fn at_near(&mut self, t_s: f64, near: &Environment) -> Environment {
+        let orbit = match self.propagated(t_s) {
+            Some(o) => o,
+            None => self.orbit.state_near(t_s, &near.orbit, near.t_s),
+        };
+        self.complete(t_s, orbit)
     }
 
-    fn complete(&self, t_s: f64, orbit: OrbitState) -> Environment {
+    /// The J2 or SGP4 state at `t_s`; `None` for Kepler. A failed SGP4 propagation keeps the
+    /// last good state and records why.
+    fn propagated(&mut self, t_s: f64) -> Option<OrbitState> {
+        match &mut self.propagator {
+            Propagator::Kepler => None,
+            Propagator::J2(j2) => Some(j2.propagate_to(t_s)),
+            Propagator::Sgp4(sgp4) => match sgp4.state_at(t_s) {
+                Ok(state) => {
+                    self.last_sgp4 = Some(state);
+                    Some(state)
+                }
+                Err(why) => {
+                    self.failure.get_or_insert(format!("SGP4 at t = {t_s} s: {why}"));
+                    self.last_sgp4
+                }
+            },
+        }
+    }
+
+    fn complete(&mut self, t_s: f64, orbit: OrbitState) -> Environment {
         let r_m = orbit.r_n_m.norm();
         Environment {
             t_s,
             orbit,
             r_hat_n: orbit.r_n_m / r_m,
             gg_factor_s2: 3.0 * MU_EARTH_M3_S2 / (r_m * r_m * r_m),
-            b_n_t: self.field.b_n(&orbit.r_n_m, t_s),
+            b_n_t: self.b_n(&orbit.r_n_m, t_s),
         }
+    }
+
+    /// The field at `r_n_m`, inertial [T]: the model's, plus the unmodelled field when its σ is
+    /// not 0 (with σ = 0 nothing is added: the seed's world stays bit for bit).
+    fn b_n(&mut self, r_n_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
+        let b = self.b_model_n(r_n_m, t_s);
+        if self.unmodelled.sigma_t() > 0.0 {
+            b + self.unmodelled.b_n_t(t_s)
+        } else {
+            b
+        }
+    }
+
+    /// The field of the model at `r_n_m`, inertial [T]. The seed's dipoles with the seed's
+    /// Earth as before; otherwise the field of the Earth-fixed model rotated by the Earth
+    /// orientation.
+    fn b_model_n(&mut self, r_n_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
+        match (&self.field, self.earth.model()) {
+            (FieldTruth::Dipole(d), EarthModel::Seed) => d.b_n(r_n_m, t_s),
+            (FieldTruth::Dipole(d), EarthModel::Iers) if d.model == FieldModel::Aligned => d.b_n(r_n_m, t_s),
+            (FieldTruth::Dipole(d), EarthModel::Iers) => {
+                let a_en = self.earth.a_en(t_s, &mut self.earth_cache);
+                a_en.transpose() * d.b_earth_fixed(&(a_en * r_n_m))
+            }
+            (FieldTruth::Igrf(igrf), _) => {
+                let a_en = self.earth.a_en(t_s, &mut self.earth_cache);
+                a_en.transpose() * igrf.field_itrf_t(&(a_en * r_n_m))
+            }
+        }
+    }
+
+    /// Unit vectors from the spacecraft at `r_n_m` to the Sun and the Moon, and the spacecraft's
+    /// illumination (1 sunlit, 0 umbra, the visible fraction of the solar disc in penumbra), at
+    /// `t_s` (`adcs_core::ephemeris`, `adcs_core::eclipse`; about 1.4 µs).
+    pub fn sky(&self, r_n_m: &Vector3<f64>, t_s: f64) -> (Vector3<f64>, Vector3<f64>, f64) {
+        let sm = SunMoon::at(self.epoch.jd_tt(t_s));
+        (sm.sun_from(r_n_m), sm.moon_from(r_n_m), illumination(r_n_m, &sm.r_sun_n_m))
     }
 }
 
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::params::PlantField;
     use adcs_core::constants::*;
     use adcs_core::field::FieldModel;
     use std::f64::consts::PI;
+
+    impl EnvironmentModel {
+        /// The dipole of a dipole world (tests only).
+        fn dipole(&self) -> &DipoleField {
+            match &self.field {
+                FieldTruth::Dipole(d) => d,
+                FieldTruth::Igrf(_) => panic!("not a dipole world"),
+            }
+        }
+    }
 
     /// Small deterministic generator for test inputs (SplitMix64).
     pub(crate) struct TestRng(pub u64);
@@ -92,7 +272,10 @@ pub(crate) mod tests {
 
     fn model(field_model: FieldModel, i_deg: f64, e: f64) -> EnvironmentModel {
         let mut p = PlantParams::default();
-        p.field_model = field_model;
+        p.field_model = match field_model {
+            FieldModel::Aligned => PlantField::Aligned,
+            FieldModel::Tilted => PlantField::Tilted,
+        };
         p.orbit.i_rad = i_deg.to_radians();
         p.orbit.e = e;
         EnvironmentModel::new(&p).unwrap()
@@ -121,7 +304,7 @@ pub(crate) mod tests {
     /// the equator at u = 0°, 180°. Tolerance 1e-12 on sin/cos of the angle to the vertical.
     #[test]
     fn aligned_field_vertical_at_poles_horizontal_at_equator() {
-        let env = model(FieldModel::Aligned, 90.0, 0.0);
+        let mut env = model(FieldModel::Aligned, 90.0, 0.0);
         let t_orb = env.orbit.period_s();
         for (frac, vertical) in [(0.0, false), (0.25, true), (0.5, false), (0.75, true)] {
             let s = env.at(frac * t_orb);
@@ -142,12 +325,12 @@ pub(crate) mod tests {
         let mut rng = TestRng(7);
         for _ in 0..50 {
             let t = 1e5 * rng.uniform();
-            let m_hat = env.field.m_hat_n(t);
+            let m_hat = env.dipole().m_hat_n(t);
             let r_pole = 7.0e6 * m_hat;
-            let b = env.field.b_n(&r_pole, t);
+            let b = env.dipole().b_n(&r_pole, t);
             assert!(b.normalize().cross(&m_hat).norm() < 1e-12);
             let r_eq = 7.0e6 * m_hat.cross(&rng.unit_vector()).normalize();
-            let b = env.field.b_n(&r_eq, t);
+            let b = env.dipole().b_n(&r_eq, t);
             assert!(b.normalize().dot(&r_eq.normalize()).abs() < 1e-12);
         }
     }
@@ -163,7 +346,7 @@ pub(crate) mod tests {
                 let r = (6.4e6 + 3.56e7 * rng.uniform()) * rng.unit_vector();
                 let t = 1e5 * rng.uniform();
                 let want = analytic_dipole(aligned, &r, t);
-                let got = env.field.b_n(&r, t);
+                let got = env.dipole().b_n(&r, t);
                 assert!((got - want).norm() <= 1e-13 * want.norm(), "{model_kind:?} r = {r}, t = {t}");
             }
         }
@@ -173,7 +356,7 @@ pub(crate) mod tests {
     #[test]
     fn environment_field_is_the_dipole_at_the_orbit_position() {
         for (model_kind, aligned) in [(FieldModel::Aligned, true), (FieldModel::Tilted, false)] {
-            let env = model(model_kind, 40.0, 0.02);
+            let mut env = model(model_kind, 40.0, 0.02);
             for k in 0..200 {
                 let t = 85.1 * k as f64;
                 let s = env.at(t);
@@ -191,7 +374,7 @@ pub(crate) mod tests {
     #[test]
     fn polar_orbit_double_frequency_modulation() {
         let mut p = PlantParams::default();
-        p.field_model = FieldModel::Aligned;
+        p.field_model = PlantField::Aligned;
         p.orbit = crate::params::OrbitElements {
             a_m: 7.0e6,
             e: 0.0,
@@ -200,9 +383,9 @@ pub(crate) mod tests {
             argp_rad: 0.0,
             nu0_rad: 0.0,
         };
-        let env = EnvironmentModel::new(&p).unwrap();
+        let mut env = EnvironmentModel::new(&p).unwrap();
         let t_orb = env.orbit.period_s();
-        let k = env.field.b0_t() * (R_FIELD_REF_M / 7.0e6).powi(3);
+        let k = env.dipole().b0_t() * (R_FIELD_REF_M / 7.0e6).powi(3);
         for j in 0..100 {
             let t = j as f64 * t_orb / 100.0;
             let u = env.orbit.mean_motion_rad_s() * t;

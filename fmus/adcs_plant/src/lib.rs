@@ -21,7 +21,9 @@ pub mod params;
 pub mod torques;
 
 pub use adcs_core::field::FieldModel;
-pub use params::{OrbitElements, ParamError, PlantParams, DEFAULT_H_MAX_INTERNAL_S};
+pub use params::{
+    OrbitElements, OrbitModel, ParamError, PlantField, PlantParams, WorldParams, DEFAULT_H_MAX_INTERNAL_S,
+};
 
 use actuators::{saturate_dipole_b_am2, WheelLimits};
 use dynamics::{keep_orthonormal, rk4_step, BodyState, HeldInputs, MassProperties};
@@ -93,6 +95,12 @@ pub struct PlantOutputs {
     pub tau_mtq_b_nm: Vector3<f64>,
     /// Total angular momentum (body + wheel), inertial axes [N m s] (`H_N`).
     pub h_total_n_nms: Vector3<f64>,
+    /// Unit vectors from the spacecraft to the Sun and the Moon, inertial (`sun_N`, `moon_N`).
+    pub sun_n: Vector3<f64>,
+    pub moon_n: Vector3<f64>,
+    /// 1 in sunlight, 0 in umbra, the visible fraction of the solar disc in penumbra
+    /// (`illumination`).
+    pub illumination: f64,
     /// Rotational kinetic energy of body and wheel [J] (`E_kin`).
     pub e_kin_j: f64,
 }
@@ -135,10 +143,7 @@ impl Plant {
             });
         }
         params.validate()?;
-        let env_model = EnvironmentModel::new(&params).ok_or_else(|| ParamError {
-            variable: "field_g10".into(),
-            message: "field_g10, field_g11, field_h11 refused: no dipole can be formed".into(),
-        })?;
+        let mut env_model = EnvironmentModel::new(&params)?;
         let mut a0 = params.a0_bn;
         keep_orthonormal(&mut a0);
         let state = BodyState { a_bn: a0, omega_bn_b_rad_s: params.omega0_bn_b_rad_s, h_rw_nms: params.h_rw0_nms };
@@ -177,7 +182,7 @@ impl Plant {
         let derived = [
             ("parameters", self.params == fresh.params),
             ("inertia", self.mass == fresh.mass),
-            ("orbit and field models", self.env_model == fresh.env_model),
+            ("orbit and field models", self.env_model.same_model(&fresh.env_model)),
             ("torque models", self.torques == fresh.torques),
             ("wheel limits", self.wheel == fresh.wheel),
         ];
@@ -226,6 +231,12 @@ impl Plant {
             }
         }
         Ok(())
+    }
+
+    /// Why the orbit propagation failed (SGP4: a decayed orbit), if it did: the orbit is then
+    /// held where it was; the FMU refuses the step with this reason.
+    pub fn failure(&self) -> Option<&str> {
+        self.env_model.failure()
     }
 
     /// Current time since epoch [s].
@@ -341,6 +352,7 @@ impl Plant {
         let s = &self.state;
         let env = &self.env;
         let tq = self.torques.evaluate(&self.mass.inertia_b_kg_m2, &s.a_bn, env, &self.m_applied_b_am2);
+        let (sun_n, moon_n, illumination) = self.env_model.sky(&env.orbit.r_n_m, env.t_s);
         PlantOutputs {
             a_bn: s.a_bn,
             omega_bn_b_rad_s: s.omega_bn_b_rad_s,
@@ -356,6 +368,9 @@ impl Plant {
             tau_mtq_b_nm: tq.tau_mtq_b_nm,
             h_total_n_nms: self.mass.momentum_n_nms(s),
             e_kin_j: self.mass.kinetic_energy_j(s),
+            sun_n,
+            moon_n,
+            illumination,
         }
     }
 }

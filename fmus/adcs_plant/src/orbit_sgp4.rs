@@ -291,7 +291,10 @@ pub fn tle_checksum(line: &[u8]) -> u32 {
         % 10
 }
 
-fn validate_line(n: u8, line: &str) -> Result<(), String> {
+/// Refuses TLE line `n` (1 or 2) unless it is well formed on its own: 69 printable ASCII
+/// characters, its line number in column 1, numeric fields where the format has them, the
+/// checksum in column 69; the message says the line and the column.
+pub fn validate_line(n: u8, line: &str) -> Result<(), String> {
     let name = line_name(n);
     if let Some((k, c)) = line.chars().enumerate().find(|(_, c)| !c.is_ascii() || c.is_ascii_control()) {
         return Err(format!("{name}, column {}: character {c:?} refused: a TLE is printable ASCII", k + 1));

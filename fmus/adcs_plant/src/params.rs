@@ -5,7 +5,11 @@
 
 use adcs_core::attitude::orthonormality_error;
 use adcs_core::constants::{IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT, R_EARTH_M};
+use adcs_core::earth::{EarthModel, EarthOrientation};
 use adcs_core::field::FieldModel;
+use adcs_core::igrf::{Igrf, MAX_DEGREE as IGRF_MAX_DEGREE, VALID_UNTIL_YEAR as IGRF_VALID_UNTIL_YEAR};
+use adcs_core::time::{Epoch, DEFAULT_EPOCH_JD_UTC};
+use adcs_core::unmodelled_field::UnmodelledField;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -55,6 +59,130 @@ pub struct OrbitElements {
     pub nu0_rad: f64,
 }
 
+/// The truth's field (`field_model`): one of the seed's dipoles, or IGRF-14.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlantField {
+    /// 0: dipole along −Z_N, not rotating.
+    Aligned,
+    /// 1: the tilted dipole of `field_g10`, `field_g11`, `field_h11`, fixed to the Earth.
+    Tilted,
+    /// 2: IGRF-14 to `field_degree` at the epoch's date, fixed to the Earth.
+    Igrf,
+}
+
+impl PlantField {
+    /// The dipole of codes 0 and 1; `None` for IGRF.
+    pub fn dipole(self) -> Option<FieldModel> {
+        match self {
+            PlantField::Aligned => Some(FieldModel::Aligned),
+            PlantField::Tilted => Some(FieldModel::Tilted),
+            PlantField::Igrf => None,
+        }
+    }
+}
+
+/// How the orbit is propagated (`orbit_model`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum OrbitModel {
+    /// 0: Keplerian elements (the seed's).
+    Kepler,
+    /// 1: the elements at t = 0 as osculating, integrated with the J2 acceleration.
+    J2,
+    /// 2: SGP4 from the TLE `orbit_tle_line1`, `orbit_tle_line2`.
+    Sgp4,
+}
+
+/// The calendar, the Earth and the orbit and field models of the world the plant flies
+/// (issue 16); names of the ICD variables in brackets. The defaults are the seed's world
+/// (Kepler, the seed's Earth, the tilted dipole) until the GNC carries the same models.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorldParams {
+    /// Julian date (UTC) of t = 0 (`epoch_jd`).
+    pub epoch_jd_utc: f64,
+    /// The seed's Earth or the IERS Earth (`earth_orientation`).
+    pub earth_orientation: EarthModel,
+    /// UT1 − UTC [s] (`dut1`).
+    pub dut1_s: f64,
+    /// Polar motion [rad] (`polar_x`, `polar_y`).
+    pub polar_x_rad: f64,
+    pub polar_y_rad: f64,
+    /// IGRF degree, 1…13 (`field_degree`).
+    pub field_degree: usize,
+    /// Orbit propagation (`orbit_model`).
+    pub orbit_model: OrbitModel,
+    /// J2 of the J2 orbit [1] (`orbit_j2`).
+    pub orbit_j2: f64,
+    /// The TLE SGP4 flies (`orbit_tle_line1`, `orbit_tle_line2`; empty: none).
+    pub orbit_tle_line1: String,
+    pub orbit_tle_line2: String,
+    /// Largest |TLE epoch − epoch_jd| accepted [d] (`orbit_tle_max_age`).
+    pub orbit_tle_max_age_d: f64,
+    /// The field no model has, 1σ per axis [T] and correlation time [s]
+    /// (`field_unmodelled_sigma`, `field_unmodelled_tau`); 0 T: none.
+    pub field_unmodelled_sigma_t: f64,
+    pub field_unmodelled_tau_s: f64,
+    /// Seed of the unmodelled field (`seed`).
+    pub seed: u64,
+}
+
+impl Default for WorldParams {
+    fn default() -> Self {
+        WorldParams {
+            epoch_jd_utc: DEFAULT_EPOCH_JD_UTC,
+            earth_orientation: EarthModel::Seed,
+            dut1_s: 0.0,
+            polar_x_rad: 0.0,
+            polar_y_rad: 0.0,
+            field_degree: IGRF_MAX_DEGREE,
+            orbit_model: OrbitModel::Kepler,
+            orbit_j2: crate::orbit_j2::DEFAULT_J2,
+            orbit_tle_line1: String::new(),
+            orbit_tle_line2: String::new(),
+            orbit_tle_max_age_d: crate::orbit_sgp4::DEFAULT_MAX_AGE_DAYS,
+            field_unmodelled_sigma_t: 0.0,
+            field_unmodelled_tau_s: adcs_core::unmodelled_field::DEFAULT_TAU_S,
+            seed: 1,
+        }
+    }
+}
+
+impl WorldParams {
+    /// The epoch (refused outside 1900–2100).
+    pub fn epoch(&self) -> Result<Epoch, ParamError> {
+        Epoch::from_jd_utc(self.epoch_jd_utc).map_err(|e| ParamError::new("epoch_jd", e))
+    }
+
+    /// The Earth orientation model of these parameters.
+    pub fn earth(&self) -> Result<EarthOrientation, ParamError> {
+        EarthOrientation::new(self.earth_orientation, self.epoch()?, self.dut1_s, self.polar_x_rad, self.polar_y_rad)
+            .map_err(|e| ParamError::new("earth_orientation", e))
+    }
+
+    /// The unmodelled field of these parameters.
+    pub fn unmodelled_field(&self) -> Result<UnmodelledField, ParamError> {
+        UnmodelledField::new(self.field_unmodelled_sigma_t, self.field_unmodelled_tau_s, self.seed).map_err(|e| {
+            let variable =
+                if e.starts_with("field_unmodelled_tau") { "field_unmodelled_tau" } else { "field_unmodelled_sigma" };
+            ParamError::new(variable, e)
+        })
+    }
+
+    /// The IGRF coefficients at the epoch's date, to `field_degree`, and whether that date is
+    /// beyond the model's definitive range (2030: a warning; refused after 2035).
+    pub fn igrf(&self) -> Result<(Igrf, bool), ParamError> {
+        if !(1..=IGRF_MAX_DEGREE).contains(&self.field_degree) {
+            return Err(ParamError::new(
+                "field_degree",
+                format!("field_degree = {} refused: allowed are 1 to {IGRF_MAX_DEGREE}", self.field_degree),
+            ));
+        }
+        let year = self.epoch()?.decimal_year(0.0);
+        let igrf = Igrf::at_decimal_year(year, self.field_degree)
+            .map_err(|e| ParamError::new("epoch_jd", format!("epoch_jd = {} refused: {e}", self.epoch_jd_utc)))?;
+        Ok((igrf, year > IGRF_VALID_UNTIL_YEAR))
+    }
+}
+
 /// Everything the plant needs to start; names of the ICD variables in brackets.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
@@ -71,8 +199,8 @@ pub struct PlantParams {
     pub h_rw0_nms: f64,
     /// Residual spacecraft dipole, body axes [A m²] (`m_res_B`).
     pub m_res_b_am2: Vector3<f64>,
-    /// Aligned (0) or tilted (1) dipole (`field_model`).
-    pub field_model: FieldModel,
+    /// Aligned (0) or tilted (1) dipole, or IGRF-14 (2) (`field_model`).
+    pub field_model: PlantField,
     /// Degree-1 Gauss coefficients [nT] (`field_g10`, `field_g11`, `field_h11`).
     pub field_g10_nt: f64,
     pub field_g11_nt: f64,
@@ -93,6 +221,8 @@ pub struct PlantParams {
     pub rw_inertia_kg_m2: f64,
     /// Largest internal integration step [s] (`h_max_internal`).
     pub h_max_internal_s: f64,
+    /// Calendar, Earth, orbit and field models (issue 16).
+    pub world: WorldParams,
 }
 
 /// Default largest internal step [s]: one RK4 step per 0.1 s communication step (README,
@@ -116,7 +246,7 @@ impl Default for PlantParams {
             a0_bn: Matrix3::identity(),
             h_rw0_nms: 0.0,
             m_res_b_am2: Vector3::new(0.05, 0.05, 0.10),
-            field_model: FieldModel::Tilted,
+            field_model: PlantField::Tilted,
             field_g10_nt: IGRF13_G10_NT,
             field_g11_nt: IGRF13_G11_NT,
             field_h11_nt: IGRF13_H11_NT,
@@ -128,6 +258,7 @@ impl Default for PlantParams {
             rw_speed_max_rad_s: 4000.0 * 2.0 * std::f64::consts::PI / 60.0,
             rw_inertia_kg_m2: 0.04297,
             h_max_internal_s: DEFAULT_H_MAX_INTERNAL_S,
+            world: WorldParams::default(),
         }
     }
 }
@@ -370,6 +501,23 @@ impl PlantParams {
         self.rw_h_max_nms.min(self.rw_inertia_kg_m2 * self.rw_speed_max_rad_s)
     }
 
+    /// The calendar and models of the world: the epoch (1900–2100), the Earth orientation
+    /// parameters, the IGRF degree and date when IGRF is flown, J2 in [0, `MAX_J2`]. (The orbit
+    /// models' own checks, a J2 perigee below the surface or a malformed TLE, come when the
+    /// plant builds them.)
+    pub fn validate_world(&self) -> Result<(), ParamError> {
+        let w = &self.world;
+        w.earth()?;
+        if self.field_model == PlantField::Igrf {
+            w.igrf()?;
+        }
+        let j2_max = crate::orbit_j2::MAX_J2;
+        check_range("orbit_j2", w.orbit_j2, (0.0, j2_max), "")?;
+        check_range("orbit_tle_max_age", w.orbit_tle_max_age_d, (0.0, 36525.0), "d")?;
+        w.unmodelled_field()?;
+        Ok(())
+    }
+
     /// Checks every parameter; the first refusal found is returned.
     pub fn validate(&self) -> Result<(), ParamError> {
         validate_inertia(&self.inertia_b_kg_m2)?;
@@ -434,6 +582,7 @@ impl PlantParams {
                 ),
             ));
         }
+        self.validate_world()?;
         Ok(())
     }
 }

@@ -7,7 +7,7 @@
 use adcs_core::attitude::{dcm_from_rotation_vector, orthonormality_error, principal_angle};
 use adcs_core::constants::{MU_EARTH_M3_S2, OMEGA_EARTH_RAD_S, R_FIELD_REF_M};
 use adcs_core::quaternion::Quat;
-use adcs_plant::{FieldModel, Plant, PlantCommand, PlantOutputs, PlantParams};
+use adcs_plant::{Plant, PlantCommand, PlantField, PlantOutputs, PlantParams};
 use nalgebra::{Matrix3, Vector3, Vector4};
 
 /// 3 orbits of the default scenario (MISSION.md).
@@ -622,7 +622,7 @@ fn slightly_non_orthonormal_a0_is_cleaned() {
 #[test]
 fn aligned_field_model_is_selectable() {
     let mut p = PlantParams::default();
-    p.field_model = FieldModel::Aligned;
+    p.field_model = PlantField::Aligned;
     let plant = Plant::new(p).unwrap();
     let o = plant.outputs();
     // At perigee on X_N (magnetic equator of the aligned dipole) the field is +Z_N, horizontal.
@@ -642,4 +642,47 @@ fn non_finite_commands() {
     assert_eq!(o.m_applied_b_am2, Vector3::new(1.0, 0.0, 0.0));
     assert_eq!(o.rw_torque_applied_nm, 0.0);
     assert!(o.omega_bn_b_rad_s.iter().all(|x| x.is_finite()));
+}
+
+/// Truth: the FMU-state contract in the real world (issue 16): a plant flying IGRF-14 on the
+/// IERS Earth with the unmodelled field and a J2 orbit, or SGP4 from the ISS TLE of Vallado's
+/// verification set, restored from postcard bytes, passes `check_restored` and continues bit
+/// for bit like the original.
+#[test]
+fn real_world_plants_restore_and_continue_bit_identically() {
+    use adcs_plant::{OrbitModel, PlantField};
+    let iss = (
+        "1 25544U 98067A   08264.51782528 -.00002182  00000-0 -11606-4 0  2927",
+        "2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.72125391563537",
+    );
+    let mut worlds = Vec::new();
+    for model in [OrbitModel::J2, OrbitModel::Sgp4] {
+        let mut p = PlantParams::default();
+        p.field_model = PlantField::Igrf;
+        p.world.earth_orientation = adcs_core::earth::EarthModel::Iers;
+        p.world.field_unmodelled_sigma_t = 30e-9;
+        p.world.orbit_model = model;
+        if model == OrbitModel::Sgp4 {
+            p.world.orbit_tle_line1 = iss.0.into();
+            p.world.orbit_tle_line2 = iss.1.into();
+            p.world.epoch_jd_utc = 2454732.5;
+        }
+        worlds.push(p);
+    }
+    let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(10.0, -5.0, 2.0), rw_torque_cmd_nm: 0.001 };
+    for p in worlds {
+        let mut plant = Plant::new(p.clone()).unwrap();
+        for _ in 0..200 {
+            plant.step(COMM_STEP_S, &cmd);
+        }
+        let bytes = postcard::to_stdvec(&plant).unwrap();
+        let mut restored: Plant = postcard::from_bytes(&bytes).unwrap();
+        assert_eq!(restored.check_restored(&p, 0.0, plant.time_s()), Ok(()), "{:?}", p.world.orbit_model);
+        for k in 0..300 {
+            plant.step(COMM_STEP_S, &cmd);
+            restored.step(COMM_STEP_S, &cmd);
+            assert_eq!(bits(&restored.outputs()), bits(&plant.outputs()), "{:?} step {k}", p.world.orbit_model);
+        }
+        assert!(plant.failure().is_none());
+    }
 }

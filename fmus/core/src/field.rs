@@ -65,6 +65,17 @@ impl DipoleField {
         }
     }
 
+    /// Field at position `r_e_m` in the Earth-fixed frame E, E components [T]: the dipole of
+    /// `m_hat_e` (for the tilted model; the aligned one is not Earth-fixed). The plant uses it
+    /// with the IERS Earth, which turns E otherwise than the seed's uniform rotation.
+    pub fn b_earth_fixed(&self, r_e_m: &Vector3<f64>) -> Vector3<f64> {
+        let r = r_e_m.norm();
+        let r_hat = r_e_m / r;
+        let m_hat = &self.m_hat_e;
+        let scale = (R_FIELD_REF_M / r).powi(3) * self.b0_t;
+        (3.0 * m_hat.dot(&r_hat) * r_hat - m_hat) * scale
+    }
+
     /// Field at position `r_n_m` (inertial, m) and time `t_s`, inertial components [T].
     pub fn b_n(&self, r_n_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
         let r = r_n_m.norm();

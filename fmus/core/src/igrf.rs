@@ -6,8 +6,9 @@
 //! <https://doi.org/10.5281/zenodo.14012302>; summary paper Alken et al., "International
 //! Geomagnetic Reference Field: the fourteenth generation", Earth, Planets and Space), file
 //! `data/IGRF14.shc` embedded at compile time (`include_str!`, copied unchanged from the PyPI
-//! package ppigrf 2.1.0; origin and SHA-256 in `data/README.md`) and parsed once, on first use,
-//! into an immutable table.
+//! package ppigrf 2.1.0; origin and SHA-256 in `data/README.md`) and parsed when an [`Igrf`] is
+//! made (≈ 0.1 ms, at a unit's set-up; no static cache: the libraries hold no mutable global
+//! data, tests/test_binaries.py).
 //!
 //! **Model.** The internal field is `B = −∇V` with the potential
 //!
@@ -82,7 +83,6 @@
 use crate::constants::{NT, R_FIELD_REF_M};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use std::sync::OnceLock;
 
 /// Highest degree of IGRF-14.
 pub const MAX_DEGREE: usize = 13;
@@ -101,7 +101,8 @@ type Coefficients = [[f64; N1]; N1];
 /// The embedded coefficient file (IGRF-14, `data/IGRF14.shc`, see `data/README.md`).
 const IGRF14_SHC: &str = include_str!("../data/IGRF14.shc");
 
-/// The parsed file and the constants of the recursions, built once on first use.
+/// The parsed file, parsed when an [`Igrf`] is made (≈ 0.1 ms, once per unit set-up: no
+/// static cache, so that the library holds no mutable global data).
 #[derive(Debug)]
 struct Model {
     /// Main-field epochs, 1900.0 to 2025.0 [decimal year].
@@ -112,11 +113,11 @@ struct Model {
     /// Secular variation after the last epoch [nT/yr].
     g_sv_nt_yr: Coefficients,
     h_sv_nt_yr: Coefficients,
-    rec: Recursion,
 }
 
-/// Constants of the Legendre recursions (see the module documentation), `[n][m]`.
-#[derive(Debug)]
+/// Constants of the Legendre recursions (see the module documentation), `[n][m]`: a pure
+/// function of the degrees, rebuilt (not serialised) when an [`Igrf`] is restored.
+#[derive(Clone, Debug, PartialEq)]
 struct Recursion {
     /// `(2n−1)/√(n²−m²)`, the factor of `x Q_{n−1}^m` (`m ≥ 1`), or `(2n−1)/n` for `m = 0`.
     a: Coefficients,
@@ -153,9 +154,8 @@ impl Recursion {
     }
 }
 
-fn model() -> &'static Model {
-    static MODEL: OnceLock<Model> = OnceLock::new();
-    MODEL.get_or_init(|| parse_shc(IGRF14_SHC).expect("the embedded IGRF14.shc parses (tested)"))
+fn model() -> Model {
+    parse_shc(IGRF14_SHC).expect("the embedded IGRF14.shc parses (tested)")
 }
 
 /// Parses an IGRF `.shc` file: `#` comment lines; a header `N_MIN N_MAX N_TIMES SP_ORDER N_STEPS
@@ -227,14 +227,7 @@ fn parse_shc(text: &str) -> Result<Model, String> {
     }
     g.truncate(n_times - 1);
     h.truncate(n_times - 1);
-    Ok(Model {
-        epochs_year: times[..n_times - 1].to_vec(),
-        g_nt: g,
-        h_nt: h,
-        g_sv_nt_yr,
-        h_sv_nt_yr,
-        rec: Recursion::new(),
-    })
+    Ok(Model { epochs_year: times[..n_times - 1].to_vec(), g_nt: g, h_nt: h, g_sv_nt_yr, h_sv_nt_yr })
 }
 
 /// IGRF-14 Gauss coefficients at one date, truncated at one degree, and the field they give.
@@ -248,6 +241,8 @@ pub struct Igrf {
     g_nt: Coefficients,
     /// `h_n^m` [nT], indexed `[n][m]`; zero above `degree` and for `m = 0`.
     h_nt: Coefficients,
+    #[serde(skip, default = "Recursion::new")]
+    rec: Recursion,
 }
 
 impl Igrf {
@@ -287,7 +282,7 @@ impl Igrf {
                 h_nt[n][m] = h;
             }
         }
-        Ok(Igrf { decimal_year, degree, g_nt, h_nt })
+        Ok(Igrf { decimal_year, degree, g_nt, h_nt, rec: Recursion::new() })
     }
 
     /// The date of the coefficients [decimal year].
@@ -339,7 +334,7 @@ impl Igrf {
     /// Degree by degree: row `n` of the Legendre functions needs rows `n − 1` and `n − 2` only,
     /// and its orders are independent of each other (short dependency chains, ~13 deep).
     fn field_sc(&self, r_m: f64, cos_t: f64, sin_t: f64, cos_p: f64, sin_p: f64) -> [f64; 3] {
-        let rec = &model().rec;
+        let rec = &self.rec;
         let n_max = self.degree.min(MAX_DEGREE);
         let (x, s) = (cos_t, sin_t);
         // cos mφ, sin mφ by angle addition

@@ -24,6 +24,7 @@ pub mod igrf;
 pub mod quaternion;
 pub mod stats;
 pub mod time;
+pub mod unmodelled_field;
 
 pub use nalgebra::{Matrix3, Vector3};
 pub use stats::{percentile, percentile_sorted};

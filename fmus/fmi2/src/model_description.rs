@@ -48,6 +48,7 @@ const UNITS: &[UnitDef] = &[
     UnitDef { name: "m", base: &[("m", 1)], display: &[("km", 1e-3)], factor: 1.0 },
     UnitDef { name: "m/s", base: &[("m", 1), ("s", -1)], display: &[("km/s", 1e-3)], factor: 1.0 },
     UnitDef { name: "s", base: &[("s", 1)], display: &[], factor: 1.0 },
+    UnitDef { name: "d", base: &[("s", 1)], display: &[], factor: 86400.0 },
     UnitDef {
         name: "rad",
         base: &[("rad", 1)],

@@ -7,9 +7,11 @@
 // The table's min/max are literals (the macro takes no constants): π is written 3.141592653589793.
 #![allow(clippy::approx_constant)]
 
-use adcs_core::field::FieldModel;
+use adcs_core::earth::EarthModel;
+use adcs_core::igrf::MAX_DEGREE as IGRF_MAX_DEGREE;
 use adcs_fmi2::prelude::*;
-use adcs_plant::{Plant, PlantCommand, PlantOutputs, PlantParams};
+use adcs_plant::orbit_sgp4::validate_line;
+use adcs_plant::{OrbitModel, Plant, PlantCommand, PlantField, PlantOutputs, PlantParams};
 
 variables! {
     /// Handles to every variable of the unit (ICD.md, section adcs_plant), in value-reference order.
@@ -64,8 +66,9 @@ variables! {
     h_rw0: Real = "h_rw0", Parameter(p.h_rw0_nms) unit "N.m.s" min -1e4 max 1e4, "Initial wheel momentum (within the wheel's limit)";
     m_res_b: RealVec<3> = "m_res_B", Parameter(p.m_res_b_am2) unit "A.m2" min -1e3 max 1e3,
         "Residual spacecraft dipole, body axes (<= 1e3 A.m2 per axis: beyond any spacecraft's magnetorquers)";
-    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 1,
-        "0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth";
+    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 2,
+        "0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth; \
+         2: IGRF-14 to field_degree at the epoch's date, fixed to the Earth";
     field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT" min -1e6 max 1e6,
         "Dipole Gauss coefficient g10 (IGRF-13, 2020; |value| <= 1e6 nT, 30 x the Earth's)";
     field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT" min -1e6 max 1e6,
@@ -86,14 +89,76 @@ variables! {
         "Wheel inertia about its axis (> 0; <= 1e3 kg.m2)";
     h_max_internal: Real = "h_max_internal", Parameter(p.h_max_internal_s) unit "s" min 1e-6 max 100.0,
         "Largest internal integration step (>= 1e-6 s: a 1 s step then needs 1e6 RK4 steps, the most one step may take)";
+
+    // the real world (issue 16): appended, so that the value references above stay as they were
+    sun_n: RealVec<3> = "sun_N", Output(o.sun_n) unit "1",
+        "Unit vector from the spacecraft to the Sun, inertial (Meeus' low-precision series, < 0.01 deg)";
+    moon_n: RealVec<3> = "moon_N", Output(o.moon_n) unit "1",
+        "Unit vector from the spacecraft to the Moon, inertial (Montenbruck & Gill's series, < 0.1 deg)";
+    illumination: Real = "illumination", Output(o.illumination) unit "1",
+        "1 in sunlight, 0 in umbra, the visible fraction of the solar disc in penumbra (conical shadow of a spherical Earth)";
+    epoch_jd: Real = "epoch_jd", Parameter(p.world.epoch_jd_utc) unit "d" min 2415020.5 max 2488069.5,
+        "Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01; IGRF-14: 1900 to 2035, a warning after 2030)";
+    earth_orientation: Int = "earth_orientation", Parameter(p.world.earth_orientation via earth_orientation, start 0)
+        min 0 max 1,
+        "0: the seed's Earth (aligned with N at t = 0, uniform rotation about Z_N); 1: IERS (IAU 2006/2000A \
+         precession-nutation, Earth rotation angle, polar motion)";
+    dut1: Real = "dut1", Parameter(p.world.dut1_s) unit "s" min -1.0 max 1.0, "UT1 - UTC (IERS Earth)";
+    polar_x: Real = "polar_x", Parameter(p.world.polar_x_rad) unit "rad" display "arcsec" min -1e-5 max 1e-5,
+        "Polar motion x_p (IERS Earth)";
+    polar_y: Real = "polar_y", Parameter(p.world.polar_y_rad) unit "rad" display "arcsec" min -1e-5 max 1e-5,
+        "Polar motion y_p (IERS Earth)";
+    field_degree: Int = "field_degree", Parameter(p.world.field_degree via field_degree, start 13) min 1 max 13,
+        "IGRF degree, 1 to 13 (field_model = 2)";
+    orbit_model: Int = "orbit_model", Parameter(p.world.orbit_model via orbit_model, start 0) min 0 max 2,
+        "0: Kepler; 1: J2 (the elements at t = 0 osculating, integrated); 2: SGP4 from orbit_tle_line1/2";
+    orbit_j2: Real = "orbit_j2", Parameter(p.world.orbit_j2) unit "1" min 0.0 max 1e-2,
+        "J2 of the J2 orbit (orbit_model = 1)";
+    orbit_tle_line1: Str = "orbit_tle_line1", Parameter(p.world.orbit_tle_line1),
+        "Line 1 of the TLE flown by SGP4 (orbit_model = 2), 69 characters; empty: none";
+    orbit_tle_line2: Str = "orbit_tle_line2", Parameter(p.world.orbit_tle_line2),
+        "Line 2 of the TLE flown by SGP4 (orbit_model = 2), 69 characters; empty: none";
+    orbit_tle_max_age: Real = "orbit_tle_max_age", Parameter(p.world.orbit_tle_max_age_d) unit "d" min 0.0 max 36525.0,
+        "Largest |TLE epoch - epoch_jd| accepted (SGP4 degrades away from its epoch)";
+    field_unmodelled_sigma: Real = "field_unmodelled_sigma", Parameter(p.world.field_unmodelled_sigma_t)
+        unit "T" display "nT" min 0.0 max 1e-5,
+        "The field no model has (crustal, external): 1 sigma per axis of a seeded Gauss-Markov process added to the \
+         model's field; 0: none";
+    field_unmodelled_tau: Real = "field_unmodelled_tau", Parameter(p.world.field_unmodelled_tau_s) unit "s" min 1.0 max 1e7,
+        "Correlation time of the unmodelled field";
+    seed: Int = "seed", Parameter(p.world.seed via seed_u64, start 1),
+        "Seed of the unmodelled field; the same seed gives the same outputs bit for bit";
 }
 
-/// `field_model`: the dipole of each code.
-const FIELD_MODELS: [(FieldModel, &str); 2] =
-    [(FieldModel::Aligned, "aligned dipole along -Z_N"), (FieldModel::Tilted, "tilted dipole on the rotating Earth")];
+/// `field_model`: the field of each code.
+const FIELD_MODELS: [(PlantField, &str); 3] = [
+    (PlantField::Aligned, "aligned dipole along -Z_N"),
+    (PlantField::Tilted, "tilted dipole on the rotating Earth"),
+    (PlantField::Igrf, "IGRF-14"),
+];
 
-fn field_model(code: i32) -> Result<FieldModel, String> {
+fn field_model(code: i32) -> Result<PlantField, String> {
     choose(code, &FIELD_MODELS)
+}
+
+fn earth_orientation(code: i32) -> Result<EarthModel, String> {
+    choose(code, &[(EarthModel::Seed, "the seed's Earth"), (EarthModel::Iers, "IERS")])
+}
+
+fn orbit_model(code: i32) -> Result<OrbitModel, String> {
+    choose(code, &[(OrbitModel::Kepler, "Kepler"), (OrbitModel::J2, "J2"), (OrbitModel::Sgp4, "SGP4")])
+}
+
+/// `seed`: an FMI Integer; its 32 bits select the stream.
+fn seed_u64(seed: i32) -> Result<u64, String> {
+    Ok(seed as u32 as u64)
+}
+
+fn field_degree(degree: i32) -> Result<usize, String> {
+    match usize::try_from(degree) {
+        Ok(n) if (1..=IGRF_MAX_DEGREE).contains(&n) => Ok(n),
+        _ => Err(format!("allowed are 1 to {IGRF_MAX_DEGREE}")),
+    }
 }
 
 /// A step that needs more internal steps than this is refused rather than computed for long:
@@ -113,8 +178,10 @@ impl Model for PlantFmu {
     fn info() -> ModelInfo {
         ModelInfo {
             model_identifier: "adcs_plant",
-            description: "Spacecraft ADCS plant: rigid body with one reaction wheel, DCM kinematics, Keplerian orbit, \
-                          dipole geomagnetic field, gravity gradient, residual dipole, three magnetorquers",
+            description:
+                "Spacecraft ADCS plant: rigid body with one reaction wheel, DCM kinematics, Kepler, J2 or SGP4 \
+                          orbit, dipole or IGRF-14 geomagnetic field, seed or IERS Earth, Sun, Moon and eclipse, \
+                          gravity gradient, residual dipole, three magnetorquers",
             version: env!("CARGO_PKG_VERSION"),
             default_step_s: 0.1,
             default_stop_s: 17030.0,
@@ -125,8 +192,18 @@ impl Model for PlantFmu {
         Ok(PlantFmu { plant: None })
     }
 
-    fn setup(&mut self, v: &Vars, values: &mut Values, t_start: f64, _log: &mut Log) -> Result<(), String> {
+    fn setup(&mut self, v: &Vars, values: &mut Values, t_start: f64, log: &mut Log) -> Result<(), String> {
         let plant = Plant::new_at(v.read_params(values)?, t_start).map_err(|e| e.to_string())?;
+        if plant.params().field_model == PlantField::Igrf {
+            let year = plant.params().world.epoch().map_err(|e| e.to_string())?.decimal_year(t_start);
+            if year > adcs_core::igrf::VALID_UNTIL_YEAR {
+                log.warning(format!(
+                    "epoch_jd = {}: the date {year:.2} is beyond IGRF-14's definitive range (to 2030); the secular \
+                     variation is extrapolated (allowed to 2035)",
+                    plant.params().world.epoch_jd_utc
+                ));
+            }
+        }
         v.write_outputs(values, &plant.outputs());
         self.plant = Some(plant);
         Ok(())
@@ -144,8 +221,25 @@ impl Model for PlantFmu {
         }
         let cmd = PlantCommand { m_cmd_b_am2: values.get(v.m_cmd), rw_torque_cmd_nm: values.get(v.rw_torque_cmd) };
         plant.step(h, &cmd);
+        if let Some(why) = plant.failure() {
+            return Err(format!("the orbit cannot be propagated: {why}"));
+        }
         v.write_outputs(values, &plant.outputs());
         Ok(())
+    }
+
+    /// A TLE line is empty (no TLE) or a well-formed line of its number (length, columns,
+    /// checksum); that the two lines belong together is checked when the plant is built.
+    fn check_string(_v: &Vars, name: &str, value: &str) -> Result<(), String> {
+        let line = match name {
+            "orbit_tle_line1" => 1,
+            "orbit_tle_line2" => 2,
+            _ => return Ok(()),
+        };
+        if value.is_empty() {
+            return Ok(());
+        }
+        validate_line(line, value)
     }
 
     fn save_state(&self) -> Result<Vec<u8>, String> {
@@ -168,12 +262,12 @@ impl Model for PlantFmu {
 #[cfg(test)]
 mod tests {
     /// Every field of the parameters has its row; a refused `field_model` code (read_params
-    /// answers "field_model = 2 refused: " and the reason) lists the codes.
+    /// answers "field_model = 3 refused: " and the reason) lists the codes.
     #[test]
     fn the_table_fills_every_plant_parameter() {
         adcs_fmi2::check_table::<super::Vars>();
-        let why = "allowed are 0 (aligned dipole along -Z_N) and 1 (tilted dipole on the rotating Earth)";
-        assert_eq!(super::field_model(2), Err(why.to_string()));
+        let why = "allowed are 0 (aligned dipole along -Z_N), 1 (tilted dipole on the rotating Earth) and 2 (IGRF-14)";
+        assert_eq!(super::field_model(3), Err(why.to_string()));
     }
 
     /// Named values fill the fields of their rows, through the row's conversion.
@@ -190,7 +284,7 @@ mod tests {
         let mut want = super::PlantParams::default();
         want.orbit.e = 0.01;
         want.inertia_b_kg_m2[(1, 2)] = 0.5;
-        want.field_model = super::FieldModel::Aligned;
+        want.field_model = super::PlantField::Aligned;
         want.residual_dipole = false;
         assert_eq!(p, Ok(want));
         let e = adcs_fmi2::params_from_named::<super::PlantFmu>(&[("orbit_e", Real(-0.1))]);
