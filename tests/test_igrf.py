@@ -22,29 +22,21 @@ returns; the field changes by ~1e-9 nT over that distance). B_r and B_theta are 
 exact poles."""
 
 import calendar
-import pathlib
-import subprocess
 from datetime import datetime, timedelta
 
 import numpy as np
 import ppigrf
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+from rust_examples import run_example
+
 R_REF_KM = 6371.2
 EPOCHS = np.arange(1900, 2030, 5)  # interpolation intervals start here; 2025-2030 the SV one
 
 
 def run_igrf_points(lines):
     """Our field [nT], one row (B_r, B_theta, B_phi) per input line."""
-    r = subprocess.run(
-        ["cargo", "run", "--release", "-q", "-p", "adcs_core", "--example", "igrf_points"],
-        input="".join(lines),
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        timeout=900,
-    )
+    r = run_example("adcs_core", "igrf_points", "".join(lines), timeout=900)
     assert r.returncode == 0, r.stderr
     out = np.array([[float(v) for v in line.split()] for line in r.stdout.splitlines()])
     assert out.shape == (len(lines), 3), (out.shape, r.stderr)
@@ -151,12 +143,5 @@ def test_civil_calendar_dates():
 def test_refuses_dates_outside_the_model():
     """Before 1900.0 and after 2035.0 the example stops with the module's reason."""
     for year in (1899.99, 2035.01):
-        r = subprocess.run(
-            ["cargo", "run", "--release", "-q", "-p", "adcs_core", "--example", "igrf_points"],
-            input=f"{year} 7000000 1 1 13\n",
-            capture_output=True,
-            text=True,
-            cwd=ROOT,
-            timeout=900,
-        )
+        r = run_example("adcs_core", "igrf_points", f"{year} 7000000 1 1 13\n", timeout=900)
         assert r.returncode == 1 and "1900.0 to 2035.0" in r.stderr, r.stderr

@@ -15,13 +15,13 @@ Run from the workspace root: `.venv/bin/python -m pytest -q tests/test_orbits.py
 
 import os
 import pathlib
-import subprocess
 import warnings
 
 import numpy as np
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+from rust_examples import run_example
+
 MU = 3.986004418e14  # m^3/s^2, fmus/core/src/constants.rs
 R_EARTH = 6378.137e3  # m
 J2 = 1.08262668e-3
@@ -30,14 +30,7 @@ EPOCH_JD = 2461034.5  # the FMU's default epoch_jd (UTC)
 
 def run_points(commands):
     """Runs the example on `commands` (one a line); returns one list of output lines each."""
-    proc = subprocess.run(
-        ["cargo", "run", "--release", "-q", "-p", "adcs_plant", "--example", "orbit_points"],
-        input="\n".join(commands) + "\n",
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        timeout=1200,
-    )
+    proc = run_example("adcs_plant", "orbit_points", "\n".join(commands) + "\n", timeout=1200)
     assert proc.returncode == 0, proc.stderr
     blocks, current = [], []
     for line in proc.stdout.splitlines():

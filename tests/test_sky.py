@@ -13,15 +13,14 @@ Conventions: the epoch is a UTC Julian date, t seconds (SI) after it; TT(t) = TT
 UT1(t) = UTC(epoch) + dut1 + t (the epoch's TAI - UTC for the whole run, see time.rs).
 """
 
-import pathlib
-import subprocess
 import warnings
 
 import erfa
 import numpy as np
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+from rust_examples import run_example
+
 N_DATES = 300
 JD_2000 = 2451544.5  # 2000-01-01 00:00 UTC
 JD_2050 = 2469807.5  # 2050-01-01 00:00 UTC
@@ -56,14 +55,7 @@ def sky():
         lines.append(f"c2t_full {float(jd[i])!r} {float(t[i])!r} {float(dut1[i])!r} {float(xp[i])!r} {float(yp[i])!r}")
         lines.append(f"sun {float(jd[i])!r}")
         lines.append(f"moon {float(jd[i])!r}")
-    p = subprocess.run(
-        ["cargo", "run", "--release", "-q", "-p", "adcs_core", "--example", "sky_points"],
-        input="\n".join(lines) + "\n",
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        timeout=900,
-    )
+    p = run_example("adcs_core", "sky_points", "\n".join(lines) + "\n", timeout=900)
     assert p.returncode == 0, p.stderr
     out = p.stdout.strip().splitlines()
     assert len(out) == len(lines), p.stdout[-2000:]
@@ -226,15 +218,8 @@ def test_illumination_points():
         f"illum {-r} 0 0 {au} 0 0",
         f"illum {-r} 0 0 {float(sun_mid[0])!r} {float(sun_mid[1])!r} 0",
     ]
-    p = subprocess.run(
-        ["cargo", "run", "--release", "-q", "-p", "adcs_core", "--example", "sky_points"],
-        input="\n".join(lines) + "\n",
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        timeout=900,
-        check=True,
-    )
+    p = run_example("adcs_core", "sky_points", "\n".join(lines) + "\n", timeout=900)
+    assert p.returncode == 0, p.stderr
     nu = [float(x) for x in p.stdout.split()]
     assert nu[0] == 1.0 and nu[1] == 0.0
     assert abs(nu[2] - 0.5) < 2e-3

@@ -15,6 +15,9 @@ use adcs_fmi2::{InstantiateContext, Log, Model, ModelInfo, Real, Str, Values, Va
 use std::ffi::{c_char, CStr, CString};
 use std::ptr::{null, null_mut};
 
+mod common;
+use common::{capture_log, take_lines};
+
 /// A TLE of the ISS (2008), 69 characters a line.
 const ISS_LINE1: &str = "1 25544U 98067A   08264.51782528 -.00002182  00000-0 -11606-4 0  2927";
 const ISS_LINE2: &str = "2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.72125391563537";
@@ -130,32 +133,9 @@ const VR_NOTE: u32 = 4;
 const VR_Y: u32 = 5;
 const VR_SUMMARY: u32 = 6;
 
-// ---- the logger: fmi-sys' C shim hands each message to the `log` crate, kept per thread
-
-thread_local! {
-    static LINES: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, r: &log::Record) {
-        LINES.with(|v| v.borrow_mut().push(r.args().to_string()));
-    }
-    fn flush(&self) {}
-}
-static CAPTURE: Capture = Capture;
-
-/// The lines logged on this thread since the last call.
-fn take_lines() -> Vec<String> {
-    LINES.with(|v| std::mem::take(&mut *v.borrow_mut()))
-}
-
 /// An instance with the logger (`logCalls` on when `log_calls`), not yet set up.
 fn instantiate(log_calls: bool) -> sys::fmi2Component {
-    let _ = log::set_logger(&CAPTURE);
-    log::set_max_level(log::LevelFilter::Trace);
+    capture_log();
     let cb = sys::fmi2CallbackFunctions {
         logger: Some(sys::logger::callback_logger_handler),
         allocateMemory: None,

@@ -8,6 +8,9 @@ use adcs_fmi2::{InstantiateContext, Log, Model, ModelInfo, Real, Values, VarTabl
 use std::ffi::CString;
 use std::ptr::null_mut;
 
+mod common;
+use common::{capture_log, take_lines};
+
 /// What the parameters fill (the model reads its values directly; the table is tested below).
 #[derive(Debug, PartialEq, serde::Serialize)]
 struct ToyParams {
@@ -520,33 +523,17 @@ fn crc32fast_hash(d: &[u8]) -> u32 {
     !crc
 }
 
-thread_local! {
-    static LINES: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, r: &log::Record) {
-        LINES.with(|v| v.borrow_mut().push(r.args().to_string()));
-    }
-    fn flush(&self) {}
-}
-static CAPTURE: Capture = Capture;
-
 /// Issue 15: messages print huge and tiny doubles in `{:e}` form (not 300 digits); `logCalls`
 /// logs each call with its arguments; the output guard's message names the variable, its
 /// value and the time.
 #[test]
 fn messages_print_doubles_short_and_log_calls_have_their_arguments() {
-    let _ = log::set_logger(&CAPTURE);
-    log::set_max_level(log::LevelFilter::Trace);
+    capture_log();
     let mut cb = callbacks();
     cb.logger = Some(adcs_fmi2::fmi_sys::fmi2::logger::callback_logger_handler);
     let name = CString::new("toy1").unwrap();
     let g = guid();
-    let take = || LINES.with(|v| std::mem::take(&mut *v.borrow_mut()));
+    let take = take_lines;
     unsafe {
         let c = ffi::instantiate::<Toy>(name.as_ptr(), 1, g.as_ptr(), std::ptr::null(), &cb, 0, 1);
         take();
