@@ -15,6 +15,7 @@
 
 pub mod bdot;
 mod command;
+pub mod field;
 pub mod linear;
 pub mod mekf;
 pub mod modes;
@@ -23,12 +24,12 @@ pub mod params;
 pub mod pointing;
 pub mod qmethod;
 
+pub use field::{GncField, OnboardField, OnboardModel};
 pub use linear::{loop_analysis, LoopAnalysis};
 pub use modes::Mode;
 pub use params::{GncParams, ParamError};
 
 use adcs_core::attitude::principal_angle;
-use adcs_core::field::DipoleField;
 use adcs_core::quaternion::Quat;
 use bdot::DerivativeFilter;
 use mekf::{DynamicsInput, Mekf};
@@ -150,7 +151,8 @@ struct Warnings {
 pub struct Gnc {
     params: GncParams,
     inertia_inv: Matrix3<f64>,
-    field: DipoleField,
+    /// The onboard field model (dipole or IGRF on the seed's or the IERS Earth).
+    field: OnboardField,
     bdot_gain_nms: f64,
     /// J_min, the smallest principal moment of the known inertia [kg m²].
     j_min_kg_m2: f64,
@@ -199,7 +201,9 @@ impl Gnc {
             variable: "J".into(),
             message: "is singular; allowed: symmetric positive definite".into(),
         })?;
-        let field = params.onboard_field().ok_or_else(|| ParamError {
+        let field = params.onboard_field()?;
+        // the sizing formula takes a dipole: the onboard one, or IGRF's own degree 1
+        let sizing_dipole = field.sizing_dipole().ok_or_else(|| ParamError {
             variable: "field_g10".into(),
             message: "all coefficients zero; allowed: a non-zero dipole".into(),
         })?;
@@ -207,7 +211,7 @@ impl Gnc {
         let bdot_gain_nms = if params.bdot_gain_nms > 0.0 {
             params.bdot_gain_nms
         } else {
-            bdot::bdot_gain_sizing(params.orbit_a_m, params.orbit_i_rad, &field, j_min)
+            bdot::bdot_gain_sizing(params.orbit_a_m, params.orbit_i_rad, &sizing_dipole, j_min)
         };
         let outputs = GncOutputs {
             m_cmd_b_am2: Vector3::zeros(),
@@ -270,10 +274,14 @@ impl Gnc {
 
     /// Takes the measurements at the start time `t_start_s` [s since epoch] (all samples count as
     /// new) and computes the first command. The detumbling's duration (`detumble_assist_t`) is
-    /// counted from here; the onboard field model turns the Earth by ω_E·t, t since epoch.
+    /// counted from here; the onboard field model's Earth turns with t since epoch (with IGRF past
+    /// 2030 a warning says the date is extrapolated).
     pub fn initialize(&mut self, t_start_s: f64, meas: &Measurements) -> &GncOutputs {
         self.t_s = t_start_s;
         self.momentum.detumble_start_s = t_start_s;
+        if let Some(w) = self.params.igrf_date_warning(t_start_s) {
+            self.warning_events.push(w);
+        }
         let mut m = *meas;
         m.mag_new = true;
         m.st_new = true;

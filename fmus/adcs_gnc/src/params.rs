@@ -2,9 +2,13 @@
 //!
 //! Each field names the ICD variable it is set from (`ParamError::variable` uses that name).
 
+use crate::field::{GncField, OnboardField, OnboardModel};
 use adcs_core::attitude::is_rotation;
 use adcs_core::constants::{IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT, R_EARTH_M};
-use adcs_core::field::{DipoleField, FieldModel};
+use adcs_core::earth::{EarthModel, EarthOrientation};
+use adcs_core::field::DipoleField;
+use adcs_core::igrf::{Igrf, MAX_DEGREE as IGRF_MAX_DEGREE, VALID_UNTIL_YEAR as IGRF_VALID_UNTIL_YEAR};
+use adcs_core::time::{Epoch, DEFAULT_EPOCH_JD_UTC};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -118,9 +122,19 @@ pub struct GncParams {
     pub orbit_a_m: f64,
     /// `orbit_i` — inclination used by the B-dot sizing formula [rad].
     pub orbit_i_rad: f64,
-    /// `field_model` — onboard dipole: aligned or tilted (same meaning as the plant's).
-    pub field_model: FieldModel,
-    /// `field_g10`, `field_g11`, `field_h11` — onboard dipole coefficients [nT].
+    /// `field_model` — onboard field: aligned (0) or tilted (1) dipole, or IGRF-14 (2) to
+    /// `field_degree` at the epoch's date (same codes and meaning as the plant's).
+    pub field_model: GncField,
+    /// `epoch_jd` — onboard copy of the Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01;
+    /// the plant's seed world by default).
+    pub epoch_jd_utc: f64,
+    /// `earth_orientation` — onboard Earth: the seed's (uniform rotation about Z_N) or the IERS
+    /// Earth (without UT1 − UTC and polar motion: below 1e-5 rad).
+    pub earth_orientation: EarthModel,
+    /// `field_degree` — degree of the onboard IGRF, 1…13 (`field_model` 2).
+    pub field_degree: usize,
+    /// `field_g10`, `field_g11`, `field_h11` — onboard dipole coefficients [nT] (`field_model`
+    /// 0 and 1).
     pub field_g10_nt: f64,
     pub field_g11_nt: f64,
     pub field_h11_nt: f64,
@@ -187,7 +201,10 @@ impl Default for GncParams {
             ff_gyroscopic: true,
             orbit_a_m: 6878e3,
             orbit_i_rad: 40f64.to_radians(),
-            field_model: FieldModel::Tilted,
+            field_model: GncField::Tilted,
+            epoch_jd_utc: DEFAULT_EPOCH_JD_UTC,
+            earth_orientation: EarthModel::Seed,
+            field_degree: IGRF_MAX_DEGREE,
             field_g10_nt: IGRF13_G10_NT,
             field_g11_nt: IGRF13_G11_NT,
             field_h11_nt: IGRF13_H11_NT,
@@ -426,7 +443,8 @@ impl GncParams {
             }
             within(name, g, -MAX_FIELD_COEFFICIENT_NT, MAX_FIELD_COEFFICIENT_NT, "nT")?;
         }
-        if self.onboard_field().is_none() {
+        self.onboard_world()?;
+        if self.field_model.dipole().is_some() && self.onboard_dipole().is_none() {
             return Err(err(
                 "field_g10",
                 "g10 = g11 = h11 = 0 nT gives no field; allowed: at least one non-zero coefficient".into(),
@@ -459,9 +477,82 @@ impl GncParams {
         positive("mekf_reinit_angle", self.mekf_reinit_angle_rad, "rad")
     }
 
-    /// The onboard dipole model (None only for all-zero coefficients).
-    pub fn onboard_field(&self) -> Option<DipoleField> {
-        DipoleField::new(self.field_model, self.field_g10_nt, self.field_g11_nt, self.field_h11_nt)
+    /// The onboard dipole of `field_model` 0 and 1 (None for IGRF and for all-zero coefficients).
+    pub fn onboard_dipole(&self) -> Option<DipoleField> {
+        DipoleField::new(self.field_model.dipole()?, self.field_g10_nt, self.field_g11_nt, self.field_h11_nt)
+    }
+
+    /// The onboard epoch (refused outside 1900–2100, as the plant's `epoch_jd`).
+    pub fn epoch(&self) -> Result<Epoch, ParamError> {
+        Epoch::from_jd_utc(self.epoch_jd_utc).map_err(|e| err("epoch_jd", e))
+    }
+
+    /// The onboard Earth orientation (no UT1 − UTC, no polar motion).
+    pub fn earth(&self) -> Result<EarthOrientation, ParamError> {
+        EarthOrientation::new(self.earth_orientation, self.epoch()?, 0.0, 0.0, 0.0)
+            .map_err(|e| err("earth_orientation", e))
+    }
+
+    /// The onboard IGRF coefficients at the epoch's date, to `field_degree`, and whether that
+    /// date is beyond the model's definitive range (2030: a warning; refused after 2035), the
+    /// plant's messages.
+    pub fn igrf(&self) -> Result<(Igrf, bool), ParamError> {
+        self.check_field_degree()?;
+        let year = self.epoch()?.decimal_year(0.0);
+        let igrf = Igrf::at_decimal_year(year, self.field_degree)
+            .map_err(|e| err("epoch_jd", format!("epoch_jd = {} refused: {e}", self.epoch_jd_utc)))?;
+        Ok((igrf, year > IGRF_VALID_UNTIL_YEAR))
+    }
+
+    fn check_field_degree(&self) -> Result<(), ParamError> {
+        if !(1..=IGRF_MAX_DEGREE).contains(&self.field_degree) {
+            return Err(err(
+                "field_degree",
+                format!("field_degree = {} refused: allowed are 1 to {IGRF_MAX_DEGREE}", self.field_degree),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The epoch, the Earth and the degree (always checked, whatever `field_model`), and the
+    /// IGRF date with `field_model` 2.
+    fn onboard_world(&self) -> Result<(), ParamError> {
+        self.earth()?;
+        self.check_field_degree()?;
+        if self.field_model == GncField::Igrf {
+            self.igrf()?;
+        }
+        Ok(())
+    }
+
+    /// The onboard field model of these parameters: the dipole or IGRF, on the onboard Earth.
+    pub fn onboard_field(&self) -> Result<OnboardField, ParamError> {
+        let model = match self.field_model {
+            GncField::Igrf => OnboardModel::Igrf(Box::new(self.igrf()?.0)),
+            _ => OnboardModel::Dipole(self.onboard_dipole().ok_or_else(|| {
+                err(
+                    "field_g10",
+                    "g10 = g11 = h11 = 0 nT gives no field; allowed: at least one non-zero coefficient".into(),
+                )
+            })?),
+        };
+        Ok(OnboardField::new(model, self.earth()?))
+    }
+
+    /// Whether the onboard IGRF's date is beyond its definitive range (2030) at `t_s` since the
+    /// epoch: the text of the warning, the plant's (`None` for a dipole or an earlier date).
+    pub fn igrf_date_warning(&self, t_s: f64) -> Option<String> {
+        if self.field_model != GncField::Igrf {
+            return None;
+        }
+        let year = self.epoch().ok()?.decimal_year(t_s);
+        (year > IGRF_VALID_UNTIL_YEAR).then(|| {
+            format!(
+                "epoch_jd = {}: the date {year:.2} is beyond IGRF-14's definitive range (to 2030); the secular \
+                 variation is extrapolated (allowed to 2035)",
+                self.epoch_jd_utc
+            )
+        })
     }
 }
 
@@ -546,6 +637,56 @@ mod tests {
         for v in [0.0, 1.0] {
             assert!(GncParams { mekf_inertia_sigma: v, ..Default::default() }.validate().is_ok());
         }
+    }
+
+    /// Issue 16: the onboard world is refused as the plant's is, naming the variable: an epoch
+    /// outside 1900–2100, a degree outside 1..13 (whatever the field model, as the table's
+    /// conversion), an IGRF date after 2035; IGRF after 2030 is accepted with a warning.
+    #[test]
+    fn onboard_world_refusals_name_their_variable() {
+        let igrf = |epoch_jd_utc, field_degree| GncParams {
+            field_model: GncField::Igrf,
+            earth_orientation: EarthModel::Iers,
+            epoch_jd_utc,
+            field_degree,
+            ..Default::default()
+        };
+        for (p, var, words) in [
+            (GncParams { epoch_jd_utc: 2400000.5, ..Default::default() }, "epoch_jd", "2400000.5"),
+            (GncParams { epoch_jd_utc: f64::NAN, ..Default::default() }, "epoch_jd", "NaN"),
+            (GncParams { epoch_jd_utc: 2488069.5, ..Default::default() }, "epoch_jd", "2100"),
+            (GncParams { field_degree: 0, ..Default::default() }, "field_degree", "field_degree = 0"),
+            (igrf(DEFAULT_EPOCH_JD_UTC, 14), "field_degree", "field_degree = 14"),
+            (igrf(2465240.5, 13), "epoch_jd", "2035"),
+        ] {
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.variable, var, "{e}");
+            assert!(e.to_string().contains(words), "{e}");
+            assert!(crate::Gnc::new(p).is_err());
+        }
+        // the dipole does not look at the IGRF date (2038 is accepted)
+        assert!(GncParams { epoch_jd_utc: 2465240.5, ..Default::default() }.validate().is_ok());
+        let p = igrf(2463232.5, 13); // 2032-07-01
+        p.validate().unwrap();
+        assert!(p.igrf().unwrap().1);
+        assert!(p.igrf_date_warning(0.0).unwrap().contains("beyond IGRF-14's definitive range"));
+        assert!(igrf(DEFAULT_EPOCH_JD_UTC, 13).igrf_date_warning(0.0).is_none());
+        assert!(GncParams { epoch_jd_utc: 2463232.5, ..Default::default() }.igrf_date_warning(0.0).is_none());
+        // IGRF does not need the dipole coefficients
+        let p = GncParams { field_g10_nt: 0.0, field_g11_nt: 0.0, field_h11_nt: 0.0, ..igrf(DEFAULT_EPOCH_JD_UTC, 13) };
+        p.validate().unwrap();
+        let p = GncParams { field_g10_nt: 0.0, field_g11_nt: 0.0, field_h11_nt: 0.0, ..Default::default() };
+        assert_eq!(p.validate().unwrap_err().variable, "field_g10");
+    }
+
+    /// The seed's world onboard is the seed's dipole, on the seed's Earth.
+    #[test]
+    fn the_default_onboard_field_is_the_seed_dipole() {
+        let p = GncParams::default();
+        let f = p.onboard_field().unwrap();
+        assert_eq!(f.model(), &OnboardModel::Dipole(DipoleField::igrf13_2020(adcs_core::field::FieldModel::Tilted)));
+        assert_eq!(f.earth().model(), EarthModel::Seed);
+        assert_eq!(p.onboard_dipole(), Some(DipoleField::igrf13_2020(adcs_core::field::FieldModel::Tilted)));
     }
 
     /// Issue 15: values the old checks let through (NaN estimates later), refused with their

@@ -347,3 +347,39 @@ fn momentum_dump_before_the_slew() {
     let ev = g.take_events();
     assert!(ev.iter().any(|e| e.contains("slew starts")), "{ev:?}");
 }
+
+/// Issue 16: with IGRF-14 on the IERS Earth onboard, a serialised state (the Earth orientation's
+/// cache is not part of it) continues bit for bit and is accepted by `check_restored` at its time;
+/// other onboard world parameters are refused.
+#[test]
+fn igrf_on_the_iers_earth_round_trips_and_restores() {
+    use adcs_core::earth::EarthModel;
+    use adcs_gnc::GncField;
+    let params = GncParams { field_model: GncField::Igrf, earth_orientation: EarthModel::Iers, ..Default::default() };
+    let mut g = Gnc::new(params.clone()).unwrap();
+    assert!(g.bdot_gain_nms() > 0.0);
+    let w = Vector3::new(0.01, -0.02, 0.015);
+    let mut t = 0.0;
+    g.initialize(0.0, &meas(&Matrix3::identity(), 0.0));
+    for _ in 0..50 {
+        let a = dcm_from_rotation_vector(&(w * (t + 0.1)));
+        g.step(t, 0.1, &meas(&a, t + 0.1));
+        t += 0.1;
+    }
+    let mut g2: Gnc = postcard::from_bytes(&postcard::to_stdvec(&g).unwrap()).unwrap();
+    assert_eq!(g2.check_restored(&params, t), Ok(()));
+    for other in [
+        GncParams { earth_orientation: EarthModel::Seed, ..params.clone() },
+        GncParams { field_degree: 12, ..params.clone() },
+        GncParams { epoch_jd_utc: params.epoch_jd_utc + 1.0, ..params.clone() },
+    ] {
+        assert!(g2.check_restored(&other, t).unwrap_err().contains("parameters or derived values differ"));
+    }
+    for _ in 0..50 {
+        let a = dcm_from_rotation_vector(&(w * (t + 0.1)));
+        let m = meas(&a, t + 0.1);
+        assert_eq!(g.step(t, 0.1, &m).clone(), g2.step(t, 0.1, &m).clone());
+        t += 0.1;
+    }
+    assert_eq!(postcard::to_stdvec(&g).unwrap(), postcard::to_stdvec(&g2).unwrap());
+}

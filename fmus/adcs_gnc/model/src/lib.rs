@@ -8,9 +8,10 @@
 // The table's min/max are literals (the macro takes no constants): π is written 3.141592653589793.
 #![allow(clippy::approx_constant)]
 
-use adcs_core::field::FieldModel;
+use adcs_core::earth::EarthModel;
+use adcs_core::igrf::MAX_DEGREE as IGRF_MAX_DEGREE;
 use adcs_fmi2::prelude::*;
-use adcs_gnc::{Gnc, GncOutputs, GncParams, Measurements};
+use adcs_gnc::{Gnc, GncField, GncOutputs, GncParams, Measurements};
 use serde::{Deserialize, Serialize};
 
 variables! {
@@ -134,8 +135,9 @@ variables! {
         "Semi-major axis known onboard (B-dot sizing formula)";
     orbit_i: Real = "orbit_i", Parameter(p.orbit_i_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
         "Inclination known onboard (B-dot sizing formula)";
-    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 1,
-        "Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth";
+    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 2,
+        "Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth (earth_orientation), \
+         2 IGRF-14 to field_degree at the date epoch_jd, fixed to the Earth (the plant's codes)";
     field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT" min -1e6 max 1e6,
         "Onboard dipole coefficient g10 (|value| <= 1e6 nT, 30 x the Earth's)";
     field_g11: Real = "field_g11", Parameter(p.field_g11_nt) unit "nT" min -1e6 max 1e6,
@@ -165,14 +167,37 @@ variables! {
         unit "rad/s" display "deg/s" min 0.0 max 100.0, "Handover needs the MEKF 3 sigma rate below this";
     mekf_reinit_angle: Real = "mekf_reinit_angle", Parameter(p.mekf_reinit_angle_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
         "Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets";
+    epoch_jd: Real = "epoch_jd", Parameter(p.epoch_jd_utc) unit "d" min 2415020.5 max 2488069.5,
+        "Onboard copy of the plant's epoch_jd: Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01; IGRF-14: \
+         1900 to 2035, a warning after 2030); defaults to the plant's seed world";
+    earth_orientation: Int = "earth_orientation", Parameter(p.earth_orientation via earth_orientation, start 0)
+        min 0 max 1,
+        "Onboard copy of the plant's earth_orientation: 0 the seed's Earth (uniform rotation about Z_N), 1 IERS \
+         (IAU 2006/2000A, no UT1 - UTC or polar motion onboard); defaults to the plant's seed world";
+    field_degree: Int = "field_degree", Parameter(p.field_degree via field_degree, start 13) min 1 max 13,
+        "Onboard copy of the plant's field_degree: IGRF degree, 1 to 13 (field_model = 2)";
 }
 
-/// `field_model`: the onboard dipole of each code.
-const FIELD_MODELS: [(FieldModel, &str); 2] =
-    [(FieldModel::Aligned, "aligned dipole"), (FieldModel::Tilted, "tilted dipole on the rotating Earth")];
+/// `field_model`: the onboard field of each code (the plant's codes).
+const FIELD_MODELS: [(GncField, &str); 3] = [
+    (GncField::Aligned, "aligned dipole"),
+    (GncField::Tilted, "tilted dipole on the rotating Earth"),
+    (GncField::Igrf, "IGRF-14"),
+];
 
-fn field_model(code: i32) -> Result<FieldModel, String> {
+fn field_model(code: i32) -> Result<GncField, String> {
     choose(code, &FIELD_MODELS)
+}
+
+fn earth_orientation(code: i32) -> Result<EarthModel, String> {
+    choose(code, &[(EarthModel::Seed, "the seed's Earth"), (EarthModel::Iers, "IERS")])
+}
+
+fn field_degree(degree: i32) -> Result<usize, String> {
+    match usize::try_from(degree) {
+        Ok(n) if (1..=IGRF_MAX_DEGREE).contains(&n) => Ok(n),
+        _ => Err(format!("allowed are 1 to {IGRF_MAX_DEGREE}")),
+    }
 }
 
 /// Tells new samples from held ones: by the sensors' sequence counters when connected
@@ -290,12 +315,41 @@ impl Model for GncFmu {
 #[cfg(test)]
 mod tests {
     /// Every field of the parameters has its row; a refused `field_model` code (read_params
-    /// answers "field_model = 2 refused: " and the reason) lists the codes.
+    /// answers "field_model = 3 refused: " and the reason) lists the codes; so do
+    /// `earth_orientation` and `field_degree`.
     #[test]
     fn the_table_fills_every_gnc_parameter() {
         adcs_fmi2::check_table::<super::Vars>();
-        let why = "allowed are 0 (aligned dipole) and 1 (tilted dipole on the rotating Earth)";
-        assert_eq!(super::field_model(2), Err(why.to_string()));
+        let why = "allowed are 0 (aligned dipole), 1 (tilted dipole on the rotating Earth) and 2 (IGRF-14)";
+        assert_eq!(super::field_model(3), Err(why.to_string()));
+        assert_eq!(super::field_model(2), Ok(adcs_gnc::GncField::Igrf));
+        assert!(super::earth_orientation(2).unwrap_err().contains("1 (IERS)"));
+        for d in [0, 14, -1] {
+            assert_eq!(super::field_degree(d), Err("allowed are 1 to 13".to_string()));
+        }
+        assert_eq!(super::field_degree(13), Ok(13));
+    }
+
+    /// The onboard world's rows fill their fields; the defaults are the seed's world.
+    #[test]
+    fn named_values_fill_the_onboard_world() {
+        use adcs_fmi2::NamedValue::{Integer, Real};
+        let d = super::GncParams::default();
+        assert_eq!(
+            (d.field_model, d.epoch_jd_utc, d.earth_orientation, d.field_degree),
+            (adcs_gnc::GncField::Tilted, 2461034.5, super::EarthModel::Seed, 13)
+        );
+        let p = adcs_fmi2::params_from_named::<super::GncFmu>(&[
+            ("field_model", Integer(2)),
+            ("earth_orientation", Integer(1)),
+            ("field_degree", Integer(8)),
+            ("epoch_jd", Real(2460000.5)),
+        ])
+        .unwrap();
+        assert_eq!(
+            (p.field_model, p.epoch_jd_utc, p.earth_orientation, p.field_degree),
+            (adcs_gnc::GncField::Igrf, 2460000.5, super::EarthModel::Iers, 8)
+        );
     }
 
     /// Arrays are given element by element; the name of the whole array is refused with a hint.
