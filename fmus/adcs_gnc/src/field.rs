@@ -19,27 +19,8 @@ use adcs_core::igrf::Igrf;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Which field the GNC knows (`field_model`): the codes of the plant's.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum GncField {
-    /// 0: dipole along −Z_N, not rotating.
-    Aligned,
-    /// 1: the tilted dipole of `field_g10`, `field_g11`, `field_h11`, fixed to the Earth.
-    Tilted,
-    /// 2: IGRF-14 to `field_degree` at the epoch's date, fixed to the Earth.
-    Igrf,
-}
-
-impl GncField {
-    /// The dipole of codes 0 and 1; `None` for IGRF.
-    pub fn dipole(self) -> Option<FieldModel> {
-        match self {
-            GncField::Aligned => Some(FieldModel::Aligned),
-            GncField::Tilted => Some(FieldModel::Tilted),
-            GncField::Igrf => None,
-        }
-    }
-}
+/// Which field the GNC knows (`field_model`): the plant's type and codes.
+pub use adcs_core::field::FieldChoice as GncField;
 
 /// The model of the field, before the Earth orientation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -6,7 +6,6 @@
 use adcs_core::attitude::orthonormality_error;
 use adcs_core::constants::{IGRF13_G10_NT, IGRF13_G11_NT, IGRF13_H11_NT, R_EARTH_M};
 use adcs_core::earth::{EarthModel, EarthOrientation};
-use adcs_core::field::FieldModel;
 use adcs_core::igrf::{Igrf, MAX_DEGREE as IGRF_MAX_DEGREE, VALID_UNTIL_YEAR as IGRF_VALID_UNTIL_YEAR};
 use adcs_core::time::{Epoch, DEFAULT_EPOCH_JD_UTC};
 use adcs_core::unmodelled_field::UnmodelledField;
@@ -59,27 +58,8 @@ pub struct OrbitElements {
     pub nu0_rad: f64,
 }
 
-/// The truth's field (`field_model`): one of the seed's dipoles, or IGRF-14.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum PlantField {
-    /// 0: dipole along −Z_N, not rotating.
-    Aligned,
-    /// 1: the tilted dipole of `field_g10`, `field_g11`, `field_h11`, fixed to the Earth.
-    Tilted,
-    /// 2: IGRF-14 to `field_degree` at the epoch's date, fixed to the Earth.
-    Igrf,
-}
-
-impl PlantField {
-    /// The dipole of codes 0 and 1; `None` for IGRF.
-    pub fn dipole(self) -> Option<FieldModel> {
-        match self {
-            PlantField::Aligned => Some(FieldModel::Aligned),
-            PlantField::Tilted => Some(FieldModel::Tilted),
-            PlantField::Igrf => None,
-        }
-    }
-}
+/// The truth's field (`field_model`): the type the GNC's onboard copy shares.
+pub use adcs_core::field::FieldChoice as PlantField;
 
 /// How the orbit is propagated (`orbit_model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

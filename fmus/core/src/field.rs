@@ -17,6 +17,30 @@ pub enum FieldModel {
     Tilted,
 }
 
+/// Which field model a unit flies or carries (`field_model` of the plant and of the GNC): one
+/// of the dipoles of [`FieldModel`], or IGRF-14 ([`crate::igrf`]) at the epoch's date, fixed to
+/// the Earth. The plant and the GNC share the type (and its codes 0, 1, 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FieldChoice {
+    /// 0: dipole along −Z_N, not rotating.
+    Aligned,
+    /// 1: the tilted dipole of the degree-1 coefficients, fixed to the Earth.
+    Tilted,
+    /// 2: IGRF-14 to a degree (1…13) at the epoch's date, fixed to the Earth.
+    Igrf,
+}
+
+impl FieldChoice {
+    /// The dipole of codes 0 and 1; `None` for IGRF.
+    pub fn dipole(self) -> Option<FieldModel> {
+        match self {
+            FieldChoice::Aligned => Some(FieldModel::Aligned),
+            FieldChoice::Tilted => Some(FieldModel::Tilted),
+            FieldChoice::Igrf => None,
+        }
+    }
+}
+
 /// A centred dipole field model.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DipoleField {
