@@ -215,3 +215,27 @@ fn bench_loops_agree_with_overrides() {
     let changed = final_state(&["--set", "plant.orbit_e=0.01", "--set", "gnc.kp=[0.05,0.05,0.2]"]);
     assert_ne!(defaults, changed);
 }
+
+/// Truth: the seed's world spelled out (master/systems/seed.toml) is today's default world, bit
+/// for bit; the real world (master/systems/real.toml) flies other fields (IGRF-14 on the IERS
+/// Earth with the unmodelled field), so its results differ (issue 16).
+#[test]
+fn the_seed_and_real_world_scenarios() {
+    let dir = require_fmus();
+    let d = tempfile::tempdir().unwrap();
+    let go = |name: &str, scenario: Option<&str>| {
+        let out = d.path().join(name);
+        let mut args = vec!["run", "--stop", "30", "-q", "--no-plots", "--fmu-dir", dir.to_str().unwrap()];
+        let path = scenario.map(|s| repo_root().join("master/systems").join(s));
+        if let Some(p) = &path {
+            args.extend(["--scenario", p.to_str().unwrap()]);
+        }
+        args.extend(["--out", out.to_str().unwrap()]);
+        let o = run(&args);
+        assert!(o.status.success(), "{:?}", text(&o));
+        std::fs::read_to_string(out.join("results.csv")).unwrap()
+    };
+    let default = go("default", None);
+    assert_eq!(go("seed", Some("seed.toml")), default);
+    assert_ne!(go("real", Some("real.toml")), default);
+}
