@@ -5,7 +5,9 @@
 //! with J2 ([`crate::orbit_j2`]) or SGP4 from a TLE ([`crate::orbit_sgp4`]); the field is one of
 //! the seed's dipoles (`adcs_core::field::DipoleField`) or IGRF-14 (`adcs_core::igrf`) at the
 //! epoch's date, fixed to the Earth; the Earth is the seed's (uniform rotation about Z_N) or the
-//! IERS Earth (`adcs_core::earth`), which turns the tilted dipole too. Nothing here depends on
+//! IERS Earth (`adcs_core::earth`), which turns the tilted dipole too: the model's field on its
+//! Earth is `adcs_core::earth_field::EarthField`, the type the GNC carries onboard (the same code
+//! for truth and onboard model), plus the unmodelled field. Nothing here depends on
 //! the attitude, so the integrator evaluates it once per distinct stage time.
 //!
 //! With the seed's world (Kepler, seed Earth, dipole) every value is computed by the same code
@@ -16,11 +18,10 @@ use crate::orbit_j2::J2Orbit;
 use crate::orbit_sgp4::Sgp4Orbit;
 use crate::params::{OrbitModel, ParamError, PlantParams};
 use adcs_core::constants::MU_EARTH_M3_S2;
-use adcs_core::earth::{EarthModel, EarthOrientation, EarthOrientationCache};
+use adcs_core::earth_field::{EarthField, FieldSource};
 use adcs_core::eclipse::illumination;
 use adcs_core::ephemeris::SunMoon;
-use adcs_core::field::{DipoleField, FieldModel};
-use adcs_core::igrf::Igrf;
+use adcs_core::field::DipoleField;
 use adcs_core::time::Epoch;
 use adcs_core::unmodelled_field::UnmodelledField;
 use nalgebra::Vector3;
@@ -50,15 +51,6 @@ pub enum Propagator {
     Sgp4(Box<Sgp4Orbit>),
 }
 
-/// The truth's geomagnetic field.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum FieldTruth {
-    Dipole(DipoleField),
-    /// IGRF-14 at the epoch's date (the coefficients held over the run: their secular change is
-    /// < 0.3 nT a day).
-    Igrf(Box<Igrf>),
-}
-
 /// Orbit, field and Earth models together.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EnvironmentModel {
@@ -66,15 +58,13 @@ pub struct EnvironmentModel {
     /// nominal orbit period in every world).
     pub orbit: KeplerOrbit,
     pub propagator: Propagator,
-    pub field: FieldTruth,
+    /// The model's field on its Earth (`adcs_core::earth_field`, the GNC's onboard type): a
+    /// dipole or IGRF-14 at the epoch's date (its coefficients held over the run: their secular
+    /// change is < 0.3 nT a day) on the seed's or the IERS Earth.
+    pub field: EarthField,
     /// The field no model has (added to `field`; none when its σ is 0).
     pub unmodelled: UnmodelledField,
-    pub earth: EarthOrientation,
     pub epoch: Epoch,
-    /// The two interpolation nodes of the Earth orientation in use (a cache: results do not
-    /// depend on it; not part of the state).
-    #[serde(skip)]
-    earth_cache: EarthOrientationCache,
     /// Why the last propagation failed (SGP4: a decayed orbit), if it did; the state is held.
     failure: Option<String>,
     /// The last state SGP4 gave (held after a failure).
@@ -86,8 +76,8 @@ impl EnvironmentModel {
     /// malformed or too old TLE) is refused with the variable it comes from.
     pub fn new(params: &PlantParams) -> Result<Self, ParamError> {
         let w = &params.world;
-        let field = match params.field_model.dipole() {
-            Some(model) => FieldTruth::Dipole(
+        let source = match params.field_model.dipole() {
+            Some(model) => FieldSource::Dipole(
                 DipoleField::new(model, params.field_g10_nt, params.field_g11_nt, params.field_h11_nt).ok_or_else(
                     || ParamError {
                         variable: "field_g10".into(),
@@ -95,7 +85,7 @@ impl EnvironmentModel {
                     },
                 )?,
             ),
-            None => FieldTruth::Igrf(Box::new(w.igrf()?.0)),
+            None => FieldSource::Igrf(Box::new(w.igrf()?.0)),
         };
         let propagator = match w.orbit_model {
             OrbitModel::Kepler => Propagator::Kepler,
@@ -114,11 +104,9 @@ impl EnvironmentModel {
         Ok(EnvironmentModel {
             orbit: KeplerOrbit::new(&params.orbit),
             propagator,
-            field,
+            field: EarthField::new(source, w.earth()?),
             unmodelled: w.unmodelled_field()?,
-            earth: w.earth()?,
             epoch: w.epoch()?,
-            earth_cache: EarthOrientationCache::default(),
             failure: None,
             last_sgp4: None,
         })
@@ -138,7 +126,6 @@ impl EnvironmentModel {
             && self.field == other.field
             && self.unmodelled.same_model(&other.unmodelled)
             && self.unmodelled.check_state().is_ok()
-            && self.earth == other.earth
             && self.epoch == other.epoch
     }
 
@@ -199,29 +186,11 @@ impl EnvironmentModel {
     /// The field at `r_n_m`, inertial [T]: the model's, plus the unmodelled field when its σ is
     /// not 0 (with σ = 0 nothing is added: the seed's world stays bit for bit).
     fn b_n(&mut self, r_n_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
-        let b = self.b_model_n(r_n_m, t_s);
+        let b = self.field.b_n(r_n_m, t_s);
         if self.unmodelled.sigma_t() > 0.0 {
             b + self.unmodelled.b_n_t(t_s)
         } else {
             b
-        }
-    }
-
-    /// The field of the model at `r_n_m`, inertial [T]. The seed's dipoles with the seed's
-    /// Earth as before; otherwise the field of the Earth-fixed model rotated by the Earth
-    /// orientation.
-    fn b_model_n(&mut self, r_n_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
-        match (&self.field, self.earth.model()) {
-            (FieldTruth::Dipole(d), EarthModel::Seed) => d.b_n(r_n_m, t_s),
-            (FieldTruth::Dipole(d), EarthModel::Iers) if d.model == FieldModel::Aligned => d.b_n(r_n_m, t_s),
-            (FieldTruth::Dipole(d), EarthModel::Iers) => {
-                let a_en = self.earth.a_en(t_s, &mut self.earth_cache);
-                a_en.transpose() * d.b_earth_fixed(&(a_en * r_n_m))
-            }
-            (FieldTruth::Igrf(igrf), _) => {
-                let a_en = self.earth.a_en(t_s, &mut self.earth_cache);
-                a_en.transpose() * igrf.field_itrf_t(&(a_en * r_n_m))
-            }
         }
     }
 
@@ -245,9 +214,9 @@ pub(crate) mod tests {
     impl EnvironmentModel {
         /// The dipole of a dipole world (tests only).
         fn dipole(&self) -> &DipoleField {
-            match &self.field {
-                FieldTruth::Dipole(d) => d,
-                FieldTruth::Igrf(_) => panic!("not a dipole world"),
+            match self.field.model() {
+                FieldSource::Dipole(d) => d,
+                FieldSource::Igrf(_) => panic!("not a dipole world"),
             }
         }
     }

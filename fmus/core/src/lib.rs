@@ -17,6 +17,7 @@ pub mod alloc_count;
 pub mod attitude;
 pub mod constants;
 pub mod earth;
+pub mod earth_field;
 pub mod eclipse;
 pub mod ephemeris;
 pub mod field;
