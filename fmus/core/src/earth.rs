@@ -71,6 +71,10 @@ pub enum EarthModel {
     Iers,
 }
 
+/// The codes of `earth_orientation` and their labels, for the units' parameter tables.
+pub const EARTH_MODEL_CODES: [(EarthModel, &str); 2] =
+    [(EarthModel::Seed, "the seed's Earth"), (EarthModel::Iers, "IERS")];
+
 impl EarthModel {
     /// From the parameter value: 0 = seed, 1 = IERS.
     pub fn from_code(code: i32) -> Result<Self, String> {

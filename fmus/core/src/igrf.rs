@@ -230,6 +230,15 @@ fn parse_shc(text: &str) -> Result<Model, String> {
     Ok(Model { epochs_year: times[..n_times - 1].to_vec(), g_nt: g, h_nt: h, g_sv_nt_yr, h_sv_nt_yr })
 }
 
+/// The IGRF degree of an Integer parameter (`field_degree`), or the reason of its refusal:
+/// "allowed are 1 to 13".
+pub fn degree_from_code(degree: i32) -> Result<usize, String> {
+    match usize::try_from(degree) {
+        Ok(n) if (1..=MAX_DEGREE).contains(&n) => Ok(n),
+        _ => Err(format!("allowed are 1 to {MAX_DEGREE}")),
+    }
+}
+
 /// IGRF-14 Gauss coefficients at one date, truncated at one degree, and the field they give.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Igrf {

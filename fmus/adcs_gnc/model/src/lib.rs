@@ -8,8 +8,7 @@
 // The table's min/max are literals (the macro takes no constants): π is written 3.141592653589793.
 #![allow(clippy::approx_constant)]
 
-use adcs_core::earth::EarthModel;
-use adcs_core::igrf::MAX_DEGREE as IGRF_MAX_DEGREE;
+use adcs_core::earth::{EarthModel, EARTH_MODEL_CODES};
 use adcs_fmi2::prelude::*;
 use adcs_gnc::{Gnc, GncField, GncOutputs, GncParams, Measurements};
 use serde::{Deserialize, Serialize};
@@ -190,14 +189,11 @@ fn field_model(code: i32) -> Result<GncField, String> {
 }
 
 fn earth_orientation(code: i32) -> Result<EarthModel, String> {
-    choose(code, &[(EarthModel::Seed, "the seed's Earth"), (EarthModel::Iers, "IERS")])
+    choose(code, &EARTH_MODEL_CODES)
 }
 
 fn field_degree(degree: i32) -> Result<usize, String> {
-    match usize::try_from(degree) {
-        Ok(n) if (1..=IGRF_MAX_DEGREE).contains(&n) => Ok(n),
-        _ => Err(format!("allowed are 1 to {IGRF_MAX_DEGREE}")),
-    }
+    adcs_core::igrf::degree_from_code(degree)
 }
 
 /// Tells new samples from held ones: by the sensors' sequence counters when connected

@@ -7,8 +7,7 @@
 // The table's min/max are literals (the macro takes no constants): π is written 3.141592653589793.
 #![allow(clippy::approx_constant)]
 
-use adcs_core::earth::EarthModel;
-use adcs_core::igrf::MAX_DEGREE as IGRF_MAX_DEGREE;
+use adcs_core::earth::{EarthModel, EARTH_MODEL_CODES};
 use adcs_fmi2::prelude::*;
 use adcs_plant::orbit_sgp4::validate_line;
 use adcs_plant::{OrbitModel, Plant, PlantCommand, PlantField, PlantOutputs, PlantParams};
@@ -142,7 +141,7 @@ fn field_model(code: i32) -> Result<PlantField, String> {
 }
 
 fn earth_orientation(code: i32) -> Result<EarthModel, String> {
-    choose(code, &[(EarthModel::Seed, "the seed's Earth"), (EarthModel::Iers, "IERS")])
+    choose(code, &EARTH_MODEL_CODES)
 }
 
 fn orbit_model(code: i32) -> Result<OrbitModel, String> {
@@ -155,10 +154,7 @@ fn seed_u64(seed: i32) -> Result<u64, String> {
 }
 
 fn field_degree(degree: i32) -> Result<usize, String> {
-    match usize::try_from(degree) {
-        Ok(n) if (1..=IGRF_MAX_DEGREE).contains(&n) => Ok(n),
-        _ => Err(format!("allowed are 1 to {IGRF_MAX_DEGREE}")),
-    }
+    adcs_core::igrf::degree_from_code(degree)
 }
 
 /// A step that needs more internal steps than this is refused rather than computed for long:
