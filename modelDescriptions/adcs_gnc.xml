@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{a7fb1620-da2c-5d91-ae53-fd95795258e9}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_gnc" guid="{e50ff325-76ef-55a6-9d8b-4b6a840c3a9e}" description="ADCS flight software: q-method, gyro-less MEKF, B-dot detumbling, PD inertial pointing with wheel/magnetorquer allocation and magnetic unloading, mode manager" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_gnc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -591,7 +591,7 @@
     </ScalarVariable>
     <!-- index 131 -->
     <ScalarVariable name="field_model" valueReference="130" description="Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth (earth_orientation), 2 IGRF-14 to field_degree at the date epoch_jd, fixed to the Earth (the plant&apos;s codes)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="0" max="2"/>
+      <Integer start="2" min="0" max="2"/>
     </ScalarVariable>
     <!-- index 132 -->
     <ScalarVariable name="field_g10" valueReference="131" description="Onboard dipole coefficient g10 (|value| &lt;= 1e6 nT, 30 x the Earth&apos;s)" causality="parameter" variability="fixed" initial="exact">
@@ -654,12 +654,12 @@
       <Real start="0.05" unit="rad" displayUnit="deg" min="0" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 147 -->
-    <ScalarVariable name="epoch_jd" valueReference="146" description="Onboard copy of the plant&apos;s epoch_jd: Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01; IGRF-14: 1900 to 2035, a warning after 2030); defaults to the plant&apos;s seed world" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="epoch_jd" valueReference="146" description="Onboard copy of the plant&apos;s epoch_jd: Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01; IGRF-14: 1900 to 2035, a warning after 2030); defaults to the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real start="2461034.5" unit="d" min="2415020.5" max="2488069.5"/>
     </ScalarVariable>
     <!-- index 148 -->
-    <ScalarVariable name="earth_orientation" valueReference="147" description="Onboard copy of the plant&apos;s earth_orientation: 0 the seed&apos;s Earth (uniform rotation about Z_N), 1 IERS (IAU 2006/2000A, no UT1 - UTC or polar motion onboard); defaults to the plant&apos;s seed world" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="0" min="0" max="1"/>
+    <ScalarVariable name="earth_orientation" valueReference="147" description="Onboard copy of the plant&apos;s earth_orientation: 0 the seed&apos;s Earth (uniform rotation about Z_N), 1 IERS (IAU 2006/2000A, no UT1 - UTC or polar motion onboard); defaults to the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 149 -->
     <ScalarVariable name="field_degree" valueReference="148" description="Onboard copy of the plant&apos;s field_degree: IGRF degree, 1 to 13 (field_model = 2)" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_plant" guid="{aa3a78b7-59f6-59e6-83d1-3ac2de65b61b}" description="Spacecraft ADCS plant: rigid body with one reaction wheel, DCM kinematics, Kepler, J2 or SGP4 orbit, dipole or IGRF-14 geomagnetic field, seed or IERS Earth, Sun, Moon and eclipse, gravity gradient, residual dipole, three magnetorquers" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_plant" guid="{44c4c627-97fc-5e7a-a448-bc3cdcbadfd6}" description="Spacecraft ADCS plant: rigid body with one reaction wheel, DCM kinematics, Kepler, J2 or SGP4 orbit, dipole or IGRF-14 geomagnetic field, seed or IERS Earth, Sun, Moon and eclipse, gravity gradient, residual dipole, three magnetorquers" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -373,7 +373,7 @@
     </ScalarVariable>
     <!-- index 78 -->
     <ScalarVariable name="field_model" valueReference="77" description="0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth; 2: IGRF-14 to field_degree at the epoch&apos;s date, fixed to the Earth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="0" max="2"/>
+      <Integer start="2" min="0" max="2"/>
     </ScalarVariable>
     <!-- index 79 -->
     <ScalarVariable name="field_g10" valueReference="78" description="Dipole Gauss coefficient g10 (IGRF-13, 2020; |value| &lt;= 1e6 nT, 30 x the Earth&apos;s)" causality="parameter" variability="fixed" initial="exact">
@@ -453,7 +453,7 @@
     </ScalarVariable>
     <!-- index 98 -->
     <ScalarVariable name="earth_orientation" valueReference="97" description="0: the seed&apos;s Earth (aligned with N at t = 0, uniform rotation about Z_N); 1: IERS (IAU 2006/2000A precession-nutation, Earth rotation angle, polar motion)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="0" min="0" max="1"/>
+      <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 99 -->
     <ScalarVariable name="dut1" valueReference="98" description="UT1 - UTC (IERS Earth)" causality="parameter" variability="fixed" initial="exact">
@@ -493,7 +493,7 @@
     </ScalarVariable>
     <!-- index 108 -->
     <ScalarVariable name="field_unmodelled_sigma" valueReference="107" description="The field no model has (crustal, external): 1 sigma per axis of a seeded Gauss-Markov process added to the model&apos;s field; 0: none" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="T" displayUnit="nT" min="0" max="1e-5"/>
+      <Real start="3e-8" unit="T" displayUnit="nT" min="0" max="1e-5"/>
     </ScalarVariable>
     <!-- index 109 -->
     <ScalarVariable name="field_unmodelled_tau" valueReference="108" description="Correlation time of the unmodelled field" causality="parameter" variability="fixed" initial="exact">

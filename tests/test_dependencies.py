@@ -34,6 +34,10 @@ R = rot(1, 0.4)
 GNC_STARS = {"mag_valid": 1, "mag_seq": 1, "st_n": 4, "st_seq": 1, "st_v": STARS_N, "st_s": (A1 @ STARS_N.T).T, "h_rw": 0.1}
 
 POINTING_AT_T0 = {"handover_dwell": 0.0, "mekf_p0_att": 1e-5, "mekf_p0_rate": 1e-6}
+# The seed's world onboard (the tilted dipole on the seed's Earth; the default is IGRF-14 on the
+# IERS Earth): the magnetometer values here pass the innovation gate of one world and not the
+# other's, so each world shows dependences the other hides.
+SEED_ONBOARD = {"field_model": 1, "earth_orientation": 0}
 # unit -> list of (parameters, nominal inputs): the cases the perturbations start from
 CASES = {
     "adcs_plant": [({}, {}), ({"omega0_BN_B": [0.01, -0.02, 0.03], "h_rw0": 0.2}, {})],
@@ -46,6 +50,7 @@ CASES = {
         ({**POINTING_AT_T0, "pointing_unload_h": 0.05}, GNC_STARS),  # and a momentum dump first
         ({}, {**GNC_STARS, "st_n": 0}),
         ({}, {**GNC_STARS, "mag_valid": 0}),
+        ({**POINTING_AT_T0, **SEED_ONBOARD}, GNC_STARS),
     ],
 }
 # unit -> input -> the values it is perturbed to, one run each
@@ -65,13 +70,13 @@ PERTURBATIONS = {
     },
 }
 # (output, input) pairs declared on purpose that no case here shows (the reasons are those of
-# the table's comment, fmus/adcs_gnc/model/src/lib.rs): the magnetometer reaches the covariance
-# only through the innovation gate, and the mode only through the covariance its convergence
-# test reads; a momentum dump at t0 needs a handover with more momentum than pointing_unload_h.
+# the table's comment, fmus/adcs_gnc/model/src/lib.rs): the magnetometer reaches the mode only
+# through the covariance its convergence test reads; a momentum dump at t0 needs a handover with
+# more momentum than pointing_unload_h.
 CONSERVATIVE = {
     "adcs_plant": set(),
     "adcs_sensors": set(),
-    "adcs_gnc": {("P_diag", "mag_b"), ("mode", "mag_b"), ("mode", "mag_valid"), ("mode", "r_N")}
+    "adcs_gnc": {("mode", "mag_b"), ("mode", "mag_valid"), ("mode", "r_N")}
     | {("momentum_dump", i) for i in ["mag_b", "mag_valid", "st_n", "st_s", "st_v", "h_rw", "r_N"]},
 }
 

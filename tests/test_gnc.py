@@ -277,35 +277,55 @@ def sizing_gain(a_m, i_rad, j, g10, g11, h11, aligned=False):
     return 4.0 * np.pi / t_orb * (1.0 + np.sin(xi)) * np.linalg.eigvalsh(j).min()
 
 
+def igrf14_dipole_at_default_epoch():
+    """g10, g11, h11 [nT] of IGRF-14 at the default epoch 2025-12-25 00:00 UTC, decimal year
+    2025 + 358/365 (the day of the year over the year's length), from ppigrf's copy of the
+    official table (PyPI ppigrf 2.1.0, IGRF14.shc): the 2025 main field plus the 2025-2030
+    secular variation, linear in the year (the IGRF convention)."""
+    from ppigrf import ppigrf as pp
+    g, h = pp.read_shc(pp.shc_fn_igrf14)
+    frac = (358.0 / 365.0) / 5.0
+    at = lambda df, n, m: df.iloc[-2][(n, m)] + frac * (df.iloc[-1][(n, m)] - df.iloc[-2][(n, m)])
+    assert str(g.index[-2])[:4] == "2025" and str(g.index[-1])[:4] == "2030", g.index
+    return at(g, 1, 0), at(g, 1, 1), at(h, 1, 1)
+
+
 @pytest.mark.parametrize(
     "params",
     [
         {},
-        dict(orbit_a=7000e3, orbit_i=np.radians(97.5), J=[[50, 3, -2], [3, 70, 1], [-2, 1, 40]]),
+        dict(field_model=1),
+        dict(orbit_a=7000e3, orbit_i=np.radians(97.5), J=[[50, 3, -2], [3, 70, 1], [-2, 1, 40]], field_model=1),
         dict(orbit_a=6800e3, orbit_i=np.radians(60.0), field_model=0),
-        dict(field_g10=-20000.0, field_g11=-8000.0, field_h11=6000.0, orbit_i=np.radians(10.0)),
+        dict(field_g10=-20000.0, field_g11=-8000.0, field_h11=6000.0, orbit_i=np.radians(10.0), field_model=1),
+        dict(orbit_a=7000e3, orbit_i=np.radians(97.5), J=[[50, 3, -2], [3, 70, 1], [-2, 1, 40]]),
     ],
-    ids=["default", "sso-full-J", "aligned", "strong-tilt"],
+    ids=["default-igrf", "seed-dipole", "sso-full-J", "aligned", "strong-tilt", "sso-full-J-igrf"],
 )
 def test_bdot_gain_sizing_formula(params):
     """Truth: the sizing formula of MISSION.md / README, k = 4 pi/T_orb (1 + sin xi_m) J_min,
-    computed here from the parameters given to the GNC (bdot_gain = 0). Tolerance 1e-9 relative;
-    for the default scenario also the README's hand value 0.2086 N m s (to its 4 digits, 5e-5)."""
+    computed here from the parameters given to the GNC (bdot_gain = 0); with the default onboard
+    IGRF-14 (field_model 2) the dipole is IGRF-14's own degree 1 at the epoch, from ppigrf's
+    table. Tolerance 1e-9 relative; for the seed's dipole (IGRF-13 2020) also the README's hand
+    value 0.2086 N m s (to its 4 digits, 5e-5)."""
     u = gnc(bdot_gain=0.0, **params)
     try:
-        g10 = params.get("field_g10", G10)
-        g11 = params.get("field_g11", G11)
-        h11 = params.get("field_h11", H11)
+        if params.get("field_model", 2) == 2:
+            g10, g11, h11 = igrf14_dipole_at_default_epoch()
+        else:
+            g10 = params.get("field_g10", G10)
+            g11 = params.get("field_g11", G11)
+            h11 = params.get("field_h11", H11)
         k = sizing_gain(
             params.get("orbit_a", 6878e3),
             params.get("orbit_i", np.radians(40.0)),
             np.asarray(params.get("J", J_DEFAULT), float),
             g10, g11, h11,
-            aligned=params.get("field_model", 1) == 0,
+            aligned=params.get("field_model", 2) == 0,
         )
         got = u.get("bdot_gain_used")
         assert abs(got - k) < 1e-9 * k, f"bdot_gain_used {got} vs formula {k}"
-        if not params:
+        if params == dict(field_model=1):
             assert abs(got - 0.2086) < 5e-5, got
     finally:
         u.free()
@@ -1008,9 +1028,11 @@ def test_issue15_tachometer_glitch_does_not_poison_the_gnc():
     fmi2DoStep(0.1 k, 0.1). Before: A_BN_est, omega_BN_B_est and P_diag NaN after 1000 steps,
     every status fmi2OK, nothing logged. Now: the reading is refused with one warning at
     k = 50 naming h_rw (that step answers fmi2Warning), every output finite at every step, and
-    at the end the MEKF is initialised at the identity (< 1e-6 rad) with P_diag > 0."""
+    at the end the MEKF is initialised at the identity (< 1e-6 rad) with P_diag > 0. In the
+    reproduction's world, the seed's (the tilted dipole onboard on the seed's Earth): the fixed
+    mag_b's pull on the estimate is that world's (with the default IGRF onboard, 1.3e-6 rad)."""
     stars = np.array([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0], [0.6, 0.8, 0]])
-    u = gnc(mag_b=B0_BODY, mag_valid=True, mag_seq=0)
+    u = gnc(mag_b=B0_BODY, mag_valid=True, mag_seq=0, field_model=1, earth_orientation=0)
     outs = [n for b in ("m_cmd", "rw_torque_cmd", "A_BN_est", "omega_BN_B_est", "P_diag", "tau_demand_B")
             for n in u.names(b)]
     vrs = [u.vr[n] for n in outs]

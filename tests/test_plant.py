@@ -28,6 +28,9 @@ J_DEFAULT = np.diag(J_DIAG)
 A_DEFAULT, E_DEFAULT, I_DEFAULT = 6878.0e3, 0.02, np.radians(40.0)
 RW_TORQUE_MAX, RW_INERTIA = 26.5e-3, 0.04297
 QUIET = dict(gravity_gradient=False, residual_dipole=False)  # disturbances off
+# The seed's world (issue 16: the defaults are the real one, IGRF-14 on the IERS Earth with the
+# unmodelled field): the dipole tests below are the seed's formulas on the seed's Earth.
+SEED_WORLD = dict(earth_orientation=0, field_unmodelled_sigma=0.0)
 FMI2_ERROR = 3
 
 
@@ -335,7 +338,7 @@ def test_field_vertical_at_magnetic_poles_horizontal_at_equator(plant, model):
     k = B0 * (R_REF / r) ** 3
     for sign in (+1, -1):  # direction -m (north magnetic pole, m points south) and +m
         d = -sign * m_hat
-        reinit(plant, field_model=model, **place(r, np.arcsin(d[2]), np.arctan2(d[1], d[0])))
+        reinit(plant, field_model=model, **SEED_WORLD, **place(r, np.arcsin(d[2]), np.arctan2(d[1], d[0])))
         b, rn = plant.get("b_N"), plant.get("r_N")
         assert np.linalg.norm(unit(rn) - d) < 1e-12
         assert np.linalg.norm(np.cross(unit(b), unit(rn))) < 1e-12, "vertical at the pole"
@@ -346,7 +349,7 @@ def test_field_vertical_at_magnetic_poles_horizontal_at_equator(plant, model):
     e2 = np.cross(m_hat, e1)
     for phi in np.linspace(0, 2 * np.pi, 8, endpoint=False):
         d = np.cos(phi) * e1 + np.sin(phi) * e2
-        reinit(plant, field_model=model, **place(r, np.arcsin(d[2]), np.arctan2(d[1], d[0])))
+        reinit(plant, field_model=model, **SEED_WORLD, **place(r, np.arcsin(d[2]), np.arctan2(d[1], d[0])))
         b, rn = plant.get("b_N"), plant.get("r_N")
         assert abs(np.dot(unit(b), unit(rn))) < 1e-12, "horizontal at the magnetic equator"
         assert abs(np.linalg.norm(b) / k - 1) < 1e-12
@@ -364,7 +367,7 @@ def test_field_double_frequency_along_polar_orbit(plant):
     total; |b| has exactly 2 maxima per orbit, at the poles (u = 90, 270 deg)."""
     a = 7000e3
     reinit(plant, field_model=0, orbit_a=a, orbit_e=0.0, orbit_i=np.pi / 2, orbit_raan=0.0,
-           orbit_argp=0.0, orbit_nu0=0.0, **QUIET)
+           orbit_argp=0.0, orbit_nu0=0.0, **QUIET, **SEED_WORLD)
     n_mean = np.sqrt(MU / a**3)
     period = 2 * np.pi / n_mean
     N = 360
@@ -406,7 +409,7 @@ def test_field_equals_analytic_dipole_at_random_positions(plant, model):
         i, raan, uu = rng.uniform(0, np.pi), rng.uniform(0, 2 * np.pi), rng.uniform(-np.pi, np.pi)
         argp = rng.uniform(0, 1) * uu
         reinit(plant, field_model=model, orbit_a=a, orbit_e=0.0, orbit_i=i, orbit_raan=raan,
-               orbit_argp=argp, orbit_nu0=uu - argp)
+               orbit_argp=argp, orbit_nu0=uu - argp, **SEED_WORLD)
         cO, sO, cu, su, ci = np.cos(raan), np.sin(raan), np.cos(uu), np.sin(uu), np.cos(i)
         r_want = a * np.array([cO * cu - sO * su * ci, sO * cu + cO * su * ci, su * np.sin(i)])
         rn = plant.get("r_N")
@@ -425,7 +428,7 @@ def test_tilted_field_rotates_with_the_earth(plant):
     t_end = 6000.0
     for _ in range(10):
         lat, lon = np.arcsin(rng.uniform(-1, 1)), rng.uniform(0, 2 * np.pi)
-        reinit(plant, field_model=1, **place(rng.uniform(6600e3, 8000e3), lat, lon))
+        reinit(plant, field_model=1, **SEED_WORLD, **place(rng.uniform(6600e3, 8000e3), lat, lon))
         for _ in range(6):
             plant.step(t_end / 6)
         assert abs(plant.time - t_end) < 1e-9
@@ -676,7 +679,8 @@ def test_a_start_time_is_time_since_epoch(plant):
     t0 = 12345.6
     w0 = [0.01, -0.02, 0.005]
     plant.init(start=t0, orbit_a=el["a"], orbit_e=el["e"], orbit_i=el["i"], orbit_raan=el["raan"],
-               orbit_argp=el["argp"], orbit_nu0=el["nu0"], field_model=1, omega0_BN_B=w0, **QUIET)
+               orbit_argp=el["argp"], orbit_nu0=el["nu0"], field_model=1, omega0_BN_B=w0, **QUIET,
+               **SEED_WORLD)
     np.testing.assert_array_equal(plant.get("omega_BN_B"), w0)
     np.testing.assert_array_equal(plant.get("A_BN"), np.eye(3))
     for k in range(2):

@@ -3,8 +3,10 @@ each refused input. The models themselves are tested against their truth in test
 test_sky.py and test_orbits.py; here the truth is the same independent code (astropy with its
 built-in ephemerides, ERFA, ppigrf, Vallado's SGP4), applied to what the FMU outputs.
 
-With the defaults (the seed's world: Kepler, the seed's Earth, the tilted dipole) the plant's
-existing outputs are bit for bit what they were (checked by the default mission's metrics, not
+The defaults are the real world (MISSION.md "The real environment": IGRF-14 to degree 13 on the
+IERS Earth with the 30 nT unmodelled field, the Kepler orbit); the seed's world (earth_orientation
+0, field_model 0 or 1, field_unmodelled_sigma 0, orbit_model 0) gives the plant's outputs of
+before issue 16 bit for bit (checked by the default mission of master/systems/seed.toml, not
 here); the new outputs sun_N, moon_N and illumination exist in every world.
 """
 
@@ -54,6 +56,28 @@ def run(params, steps, h=10.0, names=("r_N", "sun_N", "moon_N", "illumination", 
         return np.array(times), {n: np.array(v) for n, v in out.items()}, u.log_text()
     finally:
         u.free()
+
+
+def test_the_defaults_are_the_real_world():
+    """The model description's start values of the world are MISSION.md's real environment, and
+    an instance left at its defaults flies exactly (bit for bit, 2 h at 60 s) the world those
+    values name when they are set explicitly."""
+    u = Unit("adcs_plant")
+    try:
+        want = dict(epoch_jd=2461034.5, earth_orientation=1, field_model=2, field_degree=13, orbit_model=0,
+                    field_unmodelled_sigma=30e-9, field_unmodelled_tau=600.0, dut1=0.0, polar_x=0.0, polar_y=0.0,
+                    seed=1)
+        for name, start in want.items():
+            assert float(u.var[name].start) == start, (name, u.var[name].start)
+    finally:
+        u.free()
+    names = ("r_N", "b_N", "sun_N", "illumination")
+    _, default, _ = run({}, 120, h=60.0, names=names)
+    _, spelled, _ = run(want, 120, h=60.0, names=names)
+    for n in names:
+        assert np.array_equal(default[n], spelled[n]), n
+    _, seed, _ = run(dict(earth_orientation=0, field_model=1, field_unmodelled_sigma=0.0), 120, h=60.0, names=names)
+    assert not np.array_equal(seed["b_N"], default["b_N"])
 
 
 def tt_ut1(jd_utc):
@@ -115,7 +139,8 @@ def test_igrf_field_against_ppigrf_and_erfa():
     """field_model = 2 with the IERS Earth: b_N rotated to the ITRF with ERFA's c2t06a equals
     ppigrf's IGRF-14 at the ITRF position (< 1 nT: the coefficients are held at the epoch's date,
     and ppigrf's calendar interpolation differs by up to 0.24 nT, see test_igrf.py)."""
-    times, out, log = run({"field_model": 2, "earth_orientation": 1}, 30, h=60.0)
+    # without the field no model has (the default adds 30 nT to IGRF: its own test below)
+    times, out, log = run({"field_model": 2, "earth_orientation": 1, "field_unmodelled_sigma": 0.0}, 30, h=60.0)
     worst = 0.0
     for t, r_n, b_n in zip(times, out["r_N"], out["b_N"]):
         tt, ut1 = tt_ut1(EPOCH_JD + t / 86400.0)
@@ -285,7 +310,7 @@ def test_the_unmodelled_field_is_seeded_and_of_its_sigma():
     same seed gives the same bits, another seed other values."""
     world = {"field_model": 2, "earth_orientation": 1}
     extra = {"field_unmodelled_sigma": 30e-9, "field_unmodelled_tau": 600.0}
-    _, ref, _ = run(world, 480, h=30.0, names=("b_N",))
+    _, ref, _ = run({**world, "field_unmodelled_sigma": 0.0}, 480, h=30.0, names=("b_N",))
     _, a, _ = run({**world, **extra, "seed": 7}, 480, h=30.0, names=("b_N",))
     _, b, _ = run({**world, **extra, "seed": 7}, 480, h=30.0, names=("b_N",))
     _, c, _ = run({**world, **extra, "seed": 8}, 480, h=30.0, names=("b_N",))

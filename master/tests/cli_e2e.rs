@@ -216,26 +216,45 @@ fn bench_loops_agree_with_overrides() {
     assert_ne!(defaults, changed);
 }
 
-/// Truth: the seed's world spelled out (master/systems/seed.toml) is today's default world, bit
-/// for bit; the real world (master/systems/real.toml) flies other fields (IGRF-14 on the IERS
-/// Earth with the unmodelled field), so its results differ (issue 16).
+/// Truth: the defaults are the real world (issue 16): the default run is, bit for bit, the run
+/// with the real world's values set explicitly (IGRF-14 on the IERS Earth, the 30 nT
+/// unmodelled field, the GNC's onboard IGRF-14 on the IERS Earth); the seed's world
+/// (master/systems/seed.toml: the tilted dipole on the seed's Earth) flies other fields, so its
+/// results differ. (That seed.toml is, bit for bit, the default world before issue 16 was
+/// checked by hand against the build of 04182e6 when the defaults changed.)
 #[test]
-fn the_seed_and_real_world_scenarios() {
+fn the_default_is_the_real_world_and_the_seed_world_is_selectable() {
     let dir = require_fmus();
     let d = tempfile::tempdir().unwrap();
-    let go = |name: &str, scenario: Option<&str>| {
+    let go = |name: &str, scenario: Option<&str>, set: &[&str]| {
         let out = d.path().join(name);
         let mut args = vec!["run", "--stop", "30", "-q", "--no-plots", "--fmu-dir", dir.to_str().unwrap()];
         let path = scenario.map(|s| repo_root().join("master/systems").join(s));
         if let Some(p) = &path {
             args.extend(["--scenario", p.to_str().unwrap()]);
         }
+        for s in set {
+            args.extend(["--set", s]);
+        }
         args.extend(["--out", out.to_str().unwrap()]);
         let o = run(&args);
         assert!(o.status.success(), "{:?}", text(&o));
         std::fs::read_to_string(out.join("results.csv")).unwrap()
     };
-    let default = go("default", None);
-    assert_eq!(go("seed", Some("seed.toml")), default);
-    assert_ne!(go("real", Some("real.toml")), default);
+    let default = go("default", None, &[]);
+    let real = [
+        "plant.orbit_model=0",
+        "plant.earth_orientation=1",
+        "plant.field_model=2",
+        "plant.field_degree=13",
+        "plant.epoch_jd=2461034.5",
+        "plant.field_unmodelled_sigma=3e-8",
+        "plant.field_unmodelled_tau=600",
+        "gnc.earth_orientation=1",
+        "gnc.field_model=2",
+        "gnc.field_degree=13",
+        "gnc.epoch_jd=2461034.5",
+    ];
+    assert_eq!(go("real", None, &real), default);
+    assert_ne!(go("seed", Some("seed.toml"), &[]), default);
 }

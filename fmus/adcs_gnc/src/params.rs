@@ -201,9 +201,9 @@ impl Default for GncParams {
             ff_gyroscopic: true,
             orbit_a_m: 6878e3,
             orbit_i_rad: 40f64.to_radians(),
-            field_model: GncField::Tilted,
+            field_model: GncField::Igrf,
             epoch_jd_utc: DEFAULT_EPOCH_JD_UTC,
-            earth_orientation: EarthModel::Seed,
+            earth_orientation: EarthModel::Iers,
             field_degree: IGRF_MAX_DEGREE,
             field_g10_nt: IGRF13_G10_NT,
             field_g11_nt: IGRF13_G11_NT,
@@ -665,28 +665,37 @@ mod tests {
             assert!(crate::Gnc::new(p).is_err());
         }
         // the dipole does not look at the IGRF date (2038 is accepted)
-        assert!(GncParams { epoch_jd_utc: 2465240.5, ..Default::default() }.validate().is_ok());
+        let dipole = |epoch_jd_utc| GncParams { field_model: GncField::Tilted, epoch_jd_utc, ..Default::default() };
+        assert!(dipole(2465240.5).validate().is_ok());
         let p = igrf(2463232.5, 13); // 2032-07-01
         p.validate().unwrap();
         assert!(p.igrf().unwrap().1);
         assert!(p.igrf_date_warning(0.0).unwrap().contains("beyond IGRF-14's definitive range"));
         assert!(igrf(DEFAULT_EPOCH_JD_UTC, 13).igrf_date_warning(0.0).is_none());
-        assert!(GncParams { epoch_jd_utc: 2463232.5, ..Default::default() }.igrf_date_warning(0.0).is_none());
+        assert!(dipole(2463232.5).igrf_date_warning(0.0).is_none());
         // IGRF does not need the dipole coefficients
         let p = GncParams { field_g10_nt: 0.0, field_g11_nt: 0.0, field_h11_nt: 0.0, ..igrf(DEFAULT_EPOCH_JD_UTC, 13) };
         p.validate().unwrap();
-        let p = GncParams { field_g10_nt: 0.0, field_g11_nt: 0.0, field_h11_nt: 0.0, ..Default::default() };
+        let p = GncParams { field_g10_nt: 0.0, field_g11_nt: 0.0, field_h11_nt: 0.0, ..dipole(DEFAULT_EPOCH_JD_UTC) };
         assert_eq!(p.validate().unwrap_err().variable, "field_g10");
     }
 
-    /// The seed's world onboard is the seed's dipole, on the seed's Earth.
+    /// The default onboard world is the plant's default (issue 16): IGRF-14 to degree 13 at the
+    /// default epoch on the IERS Earth; the seed's world onboard (`field_model` 1,
+    /// `earth_orientation` 0) is the seed's dipole on the seed's Earth.
     #[test]
-    fn the_default_onboard_field_is_the_seed_dipole() {
+    fn the_default_onboard_field_is_igrf_and_the_seed_dipole_stays_selectable() {
         let p = GncParams::default();
         let f = p.onboard_field().unwrap();
+        assert!(matches!(f.model(), OnboardModel::Igrf(_)));
+        assert_eq!(f.earth().model(), EarthModel::Iers);
+        assert_eq!(p.onboard_dipole(), None);
+        assert_eq!((p.epoch_jd_utc, p.field_degree), (DEFAULT_EPOCH_JD_UTC, 13));
+        let seed = GncParams { field_model: GncField::Tilted, earth_orientation: EarthModel::Seed, ..p };
+        let f = seed.onboard_field().unwrap();
         assert_eq!(f.model(), &OnboardModel::Dipole(DipoleField::igrf13_2020(adcs_core::field::FieldModel::Tilted)));
         assert_eq!(f.earth().model(), EarthModel::Seed);
-        assert_eq!(p.onboard_dipole(), Some(DipoleField::igrf13_2020(adcs_core::field::FieldModel::Tilted)));
+        assert_eq!(seed.onboard_dipole(), Some(DipoleField::igrf13_2020(adcs_core::field::FieldModel::Tilted)));
     }
 
     /// Issue 15: values the old checks let through (NaN estimates later), refused with their

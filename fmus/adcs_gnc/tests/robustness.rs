@@ -48,10 +48,18 @@ fn issue_meas(k: usize) -> Measurements {
 /// estimate and P_diag were NaN for good, with no message. Now: the reading is refused (one
 /// warning, at k = 50, naming h_rw), every output is finite at every step, and after 1000
 /// steps the filter is initialised at the identity (< 1e-6 rad: exact stars, the mismatched
-/// magnetometer weighs 1e-6 of them) with a positive P_diag.
+/// magnetometer weighs 1e-6 of them) with a positive P_diag. In the world of issue #15's
+/// reproduction, the seed's (tilted dipole onboard, on the seed's Earth): the bound on the
+/// magnetometer's pull is that world's (the default IGRF onboard field at the default position
+/// differs from the fixed reading otherwise, 1.3e-6 rad).
 #[test]
 fn a_tachometer_glitch_does_not_poison_the_filter() {
-    let mut g = Gnc::new(GncParams::default()).unwrap();
+    let seed_world = GncParams {
+        field_model: adcs_gnc::GncField::Tilted,
+        earth_orientation: adcs_core::earth::EarthModel::Seed,
+        ..Default::default()
+    };
+    let mut g = Gnc::new(seed_world).unwrap();
     g.initialize(0.0, &Measurements { mag_b_t: Vector3::new(2e-5, -1e-5, 3e-5), ..Default::default() });
     let mut h_rw_warnings = vec![];
     for k in 0..1000 {

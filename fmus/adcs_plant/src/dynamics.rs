@@ -260,8 +260,9 @@ mod tests {
     use crate::params::PlantParams;
     use adcs_core::attitude::{dcm_from_rotation_vector, orthonormality_error};
 
+    /// The default scenario in the seed's world (the integrator's tests are independent of the world).
     fn setup() -> (MassProperties, Environment) {
-        let p = PlantParams::default();
+        let p = PlantParams::seed_world();
         let env = EnvironmentModel::new(&p).unwrap().at(0.0);
         (MassProperties::new(&p.inertia_b_kg_m2, p.rw_inertia_kg_m2), env)
     }
@@ -362,8 +363,8 @@ mod tests {
     #[test]
     fn written_out_rk4_equals_the_tableau() {
         let (mass, env) = setup();
-        let env2 = EnvironmentModel::new(&PlantParams::default()).unwrap().at(0.05);
-        let env3 = EnvironmentModel::new(&PlantParams::default()).unwrap().at(0.1);
+        let env2 = EnvironmentModel::new(&PlantParams::seed_world()).unwrap().at(0.05);
+        let env3 = EnvironmentModel::new(&PlantParams::seed_world()).unwrap().at(0.1);
         let torques =
             ExternalTorques { gravity_gradient: true, residual_dipole_b_am2: Some(Vector3::new(0.05, 0.05, 0.1)) };
         let u = HeldInputs { torques: &torques, m_applied_b_am2: Vector3::new(20.0, -5.0, 3.0), rw_torque_nm: 0.02 };

@@ -153,6 +153,30 @@ impl EnvironmentModel {
         self.complete(t_s, orbit)
     }
 
+    /// The environment at the two new RK4 stage times of an internal step from `start`: its
+    /// midpoint `t_mid_s` and its end `t_end_s`. With IGRF-14 (`field_model` 2) the field at the
+    /// midpoint is the mean of the field at the two ends instead of a third evaluation of the
+    /// degree-13 series (the cost of the real world, issue 16); the orbit, the gravity gradient
+    /// and everything else stay exact there. The error this adds to the field is the
+    /// interpolation remainder `h²/8 max|b̈|` along the orbit: below 1e-12 T (0.001 nT) for the
+    /// default 0.1 s step in LEO (test `igrf_midpoint_interpolation_error_is_bounded`), against
+    /// the 30 nT of the field no model has. The dipoles are evaluated at both stages, bit for bit
+    /// as before.
+    pub fn stages(&mut self, start: &Environment, t_mid_s: f64, t_end_s: f64) -> (Environment, Environment) {
+        if !matches!(self.field.model(), FieldSource::Igrf(_)) {
+            let mid = self.at_near(t_mid_s, start);
+            let end = self.at_near(t_end_s, start);
+            return (mid, end);
+        }
+        let mid_orbit = match self.propagated(t_mid_s) {
+            Some(o) => o,
+            None => self.orbit.state_near(t_mid_s, &start.orbit, start.t_s),
+        };
+        let end = self.at_near(t_end_s, start);
+        let mid = Self::with_field(t_mid_s, mid_orbit, 0.5 * (start.b_n_t + end.b_n_t));
+        (mid, end)
+    }
+
     /// The J2 or SGP4 state at `t_s`; `None` for Kepler. A failed SGP4 propagation keeps the
     /// last good state and records why.
     fn propagated(&mut self, t_s: f64) -> Option<OrbitState> {
@@ -173,13 +197,18 @@ impl EnvironmentModel {
     }
 
     fn complete(&mut self, t_s: f64, orbit: OrbitState) -> Environment {
+        let b_n_t = self.b_n(&orbit.r_n_m, t_s);
+        Self::with_field(t_s, orbit, b_n_t)
+    }
+
+    fn with_field(t_s: f64, orbit: OrbitState, b_n_t: Vector3<f64>) -> Environment {
         let r_m = orbit.r_n_m.norm();
         Environment {
             t_s,
             orbit,
             r_hat_n: orbit.r_n_m / r_m,
             gg_factor_s2: 3.0 * MU_EARTH_M3_S2 / (r_m * r_m * r_m),
-            b_n_t: self.b_n(&orbit.r_n_m, t_s),
+            b_n_t,
         }
     }
 
@@ -239,8 +268,9 @@ pub(crate) mod tests {
         }
     }
 
+    /// The seed's world with a dipole of `field_model`.
     fn model(field_model: FieldModel, i_deg: f64, e: f64) -> EnvironmentModel {
-        let mut p = PlantParams::default();
+        let mut p = PlantParams::seed_world();
         p.field_model = match field_model {
             FieldModel::Aligned => PlantField::Aligned,
             FieldModel::Tilted => PlantField::Tilted,
@@ -248,6 +278,43 @@ pub(crate) mod tests {
         p.orbit.i_rad = i_deg.to_radians();
         p.orbit.e = e;
         EnvironmentModel::new(&p).unwrap()
+    }
+
+    /// `stages` with IGRF-14 (degree 13, IERS Earth, no unmodelled field): the end stage is the
+    /// exact environment and the midpoint's orbit is exact; the midpoint's field, the mean of
+    /// the ends', differs from the series evaluated there by less than 1e-12 T (0.001 nT) for
+    /// 0.1 s internal steps over two orbits at 40° and 98° inclination. Truth: the series itself
+    /// at the midpoint (the interpolation remainder is h²/8 |b̈| ≈ 2e-13 T for the dipole's
+    /// twice-per-orbit variation of 30 µT: (0.1 s)²/8 · 3e-5 T · (4π / 5677 s)²). With a dipole
+    /// `stages` is `at_near` at both stages, bit for bit.
+    #[test]
+    fn igrf_midpoint_interpolation_error_is_bounded() {
+        for i_deg in [40.0, 98.0] {
+            let mut p = PlantParams::default();
+            p.field_model = PlantField::Igrf;
+            p.world.earth_orientation = adcs_core::earth::EarthModel::Iers;
+            p.orbit.i_rad = f64::to_radians(i_deg);
+            let mut m = EnvironmentModel::new(&p).unwrap();
+            let mut exact = m.clone();
+            let h = 0.1;
+            let mut worst = 0.0f64;
+            let mut t = 0.0;
+            while t < 2.0 * 5677.0 {
+                let start = exact.at(t);
+                let (mid, end) = m.stages(&start, t + 0.5 * h, t + h);
+                let mid_exact = exact.at_near(t + 0.5 * h, &start);
+                let end_exact = exact.at_near(t + h, &start);
+                assert_eq!((mid.orbit, end.b_n_t, end.orbit), (mid_exact.orbit, end_exact.b_n_t, end_exact.orbit));
+                worst = worst.max((mid.b_n_t - mid_exact.b_n_t).amax());
+                t += 3.7;
+            }
+            assert!(worst < 1e-12, "i = {i_deg}°: midpoint field error {worst:e} T");
+            assert!(worst > 0.0);
+        }
+        let mut d = model(FieldModel::Tilted, 40.0, 0.0);
+        let start = d.at(100.0);
+        let (mid, end) = d.clone().stages(&start, 100.05, 100.1);
+        assert_eq!((mid.b_n_t, end.b_n_t), (d.at_near(100.05, &start).b_n_t, d.at_near(100.1, &start).b_n_t));
     }
 
     /// The analytic dipole, written here from MISSION.md independently of adcs_core:
@@ -342,7 +409,7 @@ pub(crate) mod tests {
     /// the formula): a pure double-frequency signal, period T/2. Tolerance 1e-12 relative.
     #[test]
     fn polar_orbit_double_frequency_modulation() {
-        let mut p = PlantParams::default();
+        let mut p = PlantParams::seed_world();
         p.field_model = PlantField::Aligned;
         p.orbit = crate::params::OrbitElements {
             a_m: 7.0e6,

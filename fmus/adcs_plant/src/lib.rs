@@ -320,8 +320,9 @@ impl Plant {
     }
 
     /// One RK4 step from `t_s` to `t_end` with the wheel torque `rw_torque_nm`. The orbit and
-    /// field are evaluated at the two new stage times only (t + h/2, t + h), and only when a
-    /// torque reads them.
+    /// field are evaluated at the two new stage times only (t + h/2, t + h; IGRF-14's field at
+    /// t + h/2 is the mean of the ends', [`EnvironmentModel::stages`]), and only when a torque
+    /// reads them.
     fn integrate_to(&mut self, t_end: f64, rw_torque_nm: f64, needs_env: bool) {
         let h = t_end - self.t_s;
         if h <= 0.0 {
@@ -330,8 +331,7 @@ impl Plant {
         let u = HeldInputs { torques: &self.torques, m_applied_b_am2: self.m_applied_b_am2, rw_torque_nm };
         let mut next = if needs_env {
             let start = self.env;
-            let mid = self.env_model.at_near(self.t_s + 0.5 * h, &start);
-            let end = self.env_model.at_near(t_end, &start);
+            let (mid, end) = self.env_model.stages(&start, self.t_s + 0.5 * h, t_end);
             let next = rk4_step(&self.mass, &self.state, h, &[&start, &mid, &end], &u);
             self.env = end;
             next

@@ -109,7 +109,7 @@ impl Default for WorldParams {
     fn default() -> Self {
         WorldParams {
             epoch_jd_utc: DEFAULT_EPOCH_JD_UTC,
-            earth_orientation: EarthModel::Seed,
+            earth_orientation: EarthModel::Iers,
             dut1_s: 0.0,
             polar_x_rad: 0.0,
             polar_y_rad: 0.0,
@@ -119,7 +119,7 @@ impl Default for WorldParams {
             orbit_tle_line1: String::new(),
             orbit_tle_line2: String::new(),
             orbit_tle_max_age_d: crate::orbit_sgp4::DEFAULT_MAX_AGE_DAYS,
-            field_unmodelled_sigma_t: 0.0,
+            field_unmodelled_sigma_t: adcs_core::unmodelled_field::DEFAULT_SIGMA_T,
             field_unmodelled_tau_s: adcs_core::unmodelled_field::DEFAULT_TAU_S,
             seed: 1,
         }
@@ -127,6 +127,12 @@ impl Default for WorldParams {
 }
 
 impl WorldParams {
+    /// The seed's world ([`PlantParams::seed_world`]): the seed's Earth, no unmodelled field,
+    /// everything else the default.
+    pub fn seed_world() -> Self {
+        WorldParams { earth_orientation: EarthModel::Seed, field_unmodelled_sigma_t: 0.0, ..Default::default() }
+    }
+
     /// The epoch (refused outside 1900–2100).
     pub fn epoch(&self) -> Result<Epoch, ParamError> {
         Epoch::from_jd_utc(self.epoch_jd_utc).map_err(|e| ParamError::new("epoch_jd", e))
@@ -226,7 +232,7 @@ impl Default for PlantParams {
             a0_bn: Matrix3::identity(),
             h_rw0_nms: 0.0,
             m_res_b_am2: Vector3::new(0.05, 0.05, 0.10),
-            field_model: PlantField::Tilted,
+            field_model: PlantField::Igrf,
             field_g10_nt: IGRF13_G10_NT,
             field_g11_nt: IGRF13_G11_NT,
             field_h11_nt: IGRF13_H11_NT,
@@ -240,6 +246,16 @@ impl Default for PlantParams {
             h_max_internal_s: DEFAULT_H_MAX_INTERNAL_S,
             world: WorldParams::default(),
         }
+    }
+}
+
+impl PlantParams {
+    /// The default scenario in the seed's world (MISSION.md "Physics and conventions", the
+    /// defaults before issue 16; `master/systems/seed.toml`): the Kepler orbit, the seed's Earth
+    /// (aligned with N at t = 0, uniform rotation about Z_N), the tilted IGRF-13 dipole, no
+    /// unmodelled field.
+    pub fn seed_world() -> Self {
+        PlantParams { field_model: PlantField::Tilted, world: WorldParams::seed_world(), ..Default::default() }
     }
 }
 

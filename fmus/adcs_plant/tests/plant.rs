@@ -242,7 +242,8 @@ fn run_reference(p: &PlantParams, m_applied: Vector3<f64>, rw_torque: f64, durat
 /// - Wheel 1e-10 N m s, position 1e-3 m in both.
 #[test]
 fn agrees_with_an_independent_quaternion_integration() {
-    let p = PlantParams::default();
+    // the reference model's field is the seed's tilted dipole on the seed's Earth
+    let p = PlantParams::seed_world();
     let cmd = PlantCommand { m_cmd_b_am2: Vector3::new(40.0, -10.0, 5.0), rw_torque_cmd_nm: 0.02 };
     let duration = 600.0;
     let reference = run_reference(&p, Vector3::new(30.0, -10.0, 5.0), 0.02, duration, 0.005); // 40 saturates at 30
@@ -317,7 +318,8 @@ fn orbit_closes_and_initial_outputs_are_consistent() {
 /// time that is not finite is refused.
 #[test]
 fn a_start_time_puts_the_orbit_and_the_earth_where_they_are_then() {
-    let p = PlantParams::default();
+    // the seed's Earth turns uniformly about Z_N (the IERS Earth: tests/test_plant_world.py)
+    let p = PlantParams::seed_world();
     let period = Plant::new(p.clone()).unwrap().orbit_period_s();
     let plant = Plant::new_at(p.clone(), period).unwrap();
     assert_eq!(plant.time_s(), period);
@@ -621,7 +623,7 @@ fn slightly_non_orthonormal_a0_is_cleaned() {
 /// Truth: aligned-model plumbing: the field of the plant is the −Z_N dipole when chosen.
 #[test]
 fn aligned_field_model_is_selectable() {
-    let mut p = PlantParams::default();
+    let mut p = PlantParams::seed_world();
     p.field_model = PlantField::Aligned;
     let plant = Plant::new(p).unwrap();
     let o = plant.outputs();

@@ -134,7 +134,7 @@ variables! {
         "Semi-major axis known onboard (B-dot sizing formula)";
     orbit_i: Real = "orbit_i", Parameter(p.orbit_i_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
         "Inclination known onboard (B-dot sizing formula)";
-    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 2,
+    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 2) min 0 max 2,
         "Onboard field model: 0 aligned dipole, 1 tilted dipole on the rotating Earth (earth_orientation), \
          2 IGRF-14 to field_degree at the date epoch_jd, fixed to the Earth (the plant's codes)";
     field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT" min -1e6 max 1e6,
@@ -168,11 +168,11 @@ variables! {
         "Re-initialise the MEKF when it disagrees with the q-method by more than this on 3 star sets";
     epoch_jd: Real = "epoch_jd", Parameter(p.epoch_jd_utc) unit "d" min 2415020.5 max 2488069.5,
         "Onboard copy of the plant's epoch_jd: Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01; IGRF-14: \
-         1900 to 2035, a warning after 2030); defaults to the plant's seed world";
-    earth_orientation: Int = "earth_orientation", Parameter(p.earth_orientation via earth_orientation, start 0)
+         1900 to 2035, a warning after 2030); defaults to the plant's";
+    earth_orientation: Int = "earth_orientation", Parameter(p.earth_orientation via earth_orientation, start 1)
         min 0 max 1,
         "Onboard copy of the plant's earth_orientation: 0 the seed's Earth (uniform rotation about Z_N), 1 IERS \
-         (IAU 2006/2000A, no UT1 - UTC or polar motion onboard); defaults to the plant's seed world";
+         (IAU 2006/2000A, no UT1 - UTC or polar motion onboard); defaults to the plant's";
     field_degree: Int = "field_degree", Parameter(p.field_degree via field_degree, start 13) min 1 max 13,
         "Onboard copy of the plant's field_degree: IGRF degree, 1 to 13 (field_model = 2)";
 }
@@ -326,25 +326,26 @@ mod tests {
         assert_eq!(super::field_degree(13), Ok(13));
     }
 
-    /// The onboard world's rows fill their fields; the defaults are the seed's world.
+    /// The onboard world's rows fill their fields; the defaults are the plant's (issue 16:
+    /// IGRF-14 to degree 13 on the IERS Earth at 2025-12-25).
     #[test]
     fn named_values_fill_the_onboard_world() {
         use adcs_fmi2::NamedValue::{Integer, Real};
         let d = super::GncParams::default();
         assert_eq!(
             (d.field_model, d.epoch_jd_utc, d.earth_orientation, d.field_degree),
-            (adcs_gnc::GncField::Tilted, 2461034.5, super::EarthModel::Seed, 13)
+            (adcs_gnc::GncField::Igrf, 2461034.5, super::EarthModel::Iers, 13)
         );
         let p = adcs_fmi2::params_from_named::<super::GncFmu>(&[
-            ("field_model", Integer(2)),
-            ("earth_orientation", Integer(1)),
+            ("field_model", Integer(1)),
+            ("earth_orientation", Integer(0)),
             ("field_degree", Integer(8)),
             ("epoch_jd", Real(2460000.5)),
         ])
         .unwrap();
         assert_eq!(
             (p.field_model, p.epoch_jd_utc, p.earth_orientation, p.field_degree),
-            (adcs_gnc::GncField::Igrf, 2460000.5, super::EarthModel::Iers, 8)
+            (adcs_gnc::GncField::Tilted, 2460000.5, super::EarthModel::Seed, 8)
         );
     }
 

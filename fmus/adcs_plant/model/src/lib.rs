@@ -65,7 +65,7 @@ variables! {
     h_rw0: Real = "h_rw0", Parameter(p.h_rw0_nms) unit "N.m.s" min -1e4 max 1e4, "Initial wheel momentum (within the wheel's limit)";
     m_res_b: RealVec<3> = "m_res_B", Parameter(p.m_res_b_am2) unit "A.m2" min -1e3 max 1e3,
         "Residual spacecraft dipole, body axes (<= 1e3 A.m2 per axis: beyond any spacecraft's magnetorquers)";
-    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 1) min 0 max 2,
+    field_model: Int = "field_model", Parameter(p.field_model via field_model, start 2) min 0 max 2,
         "0: aligned dipole along -Z_N, not rotating; 1: tilted dipole fixed to the rotating Earth; \
          2: IGRF-14 to field_degree at the epoch's date, fixed to the Earth";
     field_g10: Real = "field_g10", Parameter(p.field_g10_nt) unit "nT" min -1e6 max 1e6,
@@ -98,7 +98,7 @@ variables! {
         "1 in sunlight, 0 in umbra, the visible fraction of the solar disc in penumbra (conical shadow of a spherical Earth)";
     epoch_jd: Real = "epoch_jd", Parameter(p.world.epoch_jd_utc) unit "d" min 2415020.5 max 2488069.5,
         "Julian date (UTC) of t = 0 (1900-01-01 to 2100-01-01; IGRF-14: 1900 to 2035, a warning after 2030)";
-    earth_orientation: Int = "earth_orientation", Parameter(p.world.earth_orientation via earth_orientation, start 0)
+    earth_orientation: Int = "earth_orientation", Parameter(p.world.earth_orientation via earth_orientation, start 1)
         min 0 max 1,
         "0: the seed's Earth (aligned with N at t = 0, uniform rotation about Z_N); 1: IERS (IAU 2006/2000A \
          precession-nutation, Earth rotation angle, polar motion)";
