@@ -22,6 +22,7 @@ pub mod eclipse;
 pub mod ephemeris;
 pub mod field;
 pub mod igrf;
+pub mod qmethod;
 pub mod quaternion;
 pub mod stats;
 pub mod time;
