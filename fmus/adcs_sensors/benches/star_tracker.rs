@@ -1,10 +1,11 @@
-//! Cost of one star-tracker update with the sky index against the brute-force scan, of the
-//! bare "4 brightest in a 30° cone" query both ways, and of one 0.1 s `Sensors::advance`.
+//! Cost of one star-tracker update with the sky index against the brute-force scan, of the ideal
+//! and the real head while tracking, of the bare "4 brightest in a 30° cone" query both ways, and
+//! of one 0.1 s `Sensors::advance` (ideal and real).
 //! Run: `cargo bench -p adcs_sensors --bench star_tracker`.
 
 use adcs_core::quaternion::Quat;
 use adcs_sensors::star_tracker::Selection;
-use adcs_sensors::{Catalogue, MagParams, Sensors, StarTracker, StarTrackerParams};
+use adcs_sensors::{Catalogue, MagParams, Sensors, StarGeometry, StarTracker, StarTrackerParams};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Matrix3, Vector3, Vector4};
 use rand::{Rng, SeedableRng};
@@ -47,17 +48,19 @@ fn bench(c: &mut Criterion) {
     sensors_advance(c, &cat);
 }
 
-/// One star-tracker update at random attitudes, indexed and brute force, and indexed while
-/// tracking.
+/// One star-tracker update of the seed's ideal head at random attitudes, indexed and brute force,
+/// and indexed while tracking; then the ideal and the real head while tracking through the cone
+/// cache (the FMU's path), in one run so that their ratio is measured under the same load.
 fn star_tracker_update(c: &mut Criterion, cat: &Catalogue, atts: &[Matrix3<f64>]) {
     let mut group = c.benchmark_group("star_tracker_update");
+    let g0 = StarGeometry::default();
     for (name, sel) in [("indexed", Selection::Indexed), ("brute_force", Selection::BruteForce)] {
-        let mut st = StarTracker::new(StarTrackerParams::default(), 7).unwrap();
+        let mut st = StarTracker::new(StarTrackerParams::ideal(), 7).unwrap();
         let mut k = 0usize;
         group.bench_function(name, |b| {
             b.iter(|| {
                 k = (k + 1) & 1023;
-                st.measure(black_box(&atts[k]), cat, sel);
+                st.measure(black_box(&atts[k]), &g0, 0.0, cat, sel);
                 black_box(st.output().n)
             })
         });
@@ -65,15 +68,44 @@ fn star_tracker_update(c: &mut Criterion, cat: &Catalogue, atts: &[Matrix3<f64>]
     // Tracking: consecutive updates at neighbouring attitudes (a 1°/s slew sampled at
     // 5 Hz), as in a simulation, where the index cells stay in cache.
     let slew = slew(0.2);
-    let mut st = StarTracker::new(StarTrackerParams::default(), 7).unwrap();
+    let mut st = StarTracker::new(StarTrackerParams::ideal(), 7).unwrap();
     let mut k = 0usize;
     group.bench_function("indexed_tracking", |b| {
         b.iter(|| {
             k = (k + 1) & 1023;
-            st.measure(black_box(&slew[k]), cat, Selection::Indexed);
+            st.measure(black_box(&slew[k]), &g0, 0.0, cat, Selection::Indexed);
             black_box(st.output().n)
         })
     });
+    // The FMU's path (cone cache), ideal and real. The real head: at 1°/s about the slew axis
+    // (smear), aberration on, with its exclusions off so that every update outputs its stars (the
+    // dearest path: occultation tests, the filtered scan when the Earth hides a star of the 4,
+    // aberration, smear, q-method); and with the default exclusions (the statuses of the slew).
+    let rate = Vector3::new(0.6, -0.5, 0.62).normalize() * 1f64.to_radians();
+    let g_slew = StarGeometry { omega_bn_b_rad_s: rate, ..StarGeometry::default() };
+    let no_exclusion = StarTrackerParams {
+        sun_exclusion_rad: 0.0,
+        earth_exclusion_rad: 0.0,
+        moon_exclusion_rad: 0.0,
+        ..StarTrackerParams::default()
+    };
+    for (name, params) in [
+        ("ideal_cached_tracking", StarTrackerParams::ideal()),
+        ("real_cached_tracking_no_exclusion", no_exclusion),
+        ("real_cached_tracking", StarTrackerParams::default()),
+    ] {
+        let mut st = StarTracker::new(params, 7).unwrap();
+        let mut k = 0usize;
+        let mut t = 0.0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) & 1023;
+                t += 0.2;
+                st.measure(black_box(&slew[k]), &g_slew, t, cat, Selection::Cached);
+                black_box(st.output().n)
+            })
+        });
+    }
     group.finish();
 }
 
@@ -116,22 +148,29 @@ fn magnetometer_sample(c: &mut Criterion) {
 }
 
 /// One 0.1 s communication step with the default sensors: 1 magnetometer sample and, every
-/// other step, 1 star-tracker update, along a 1°/s slew.
+/// other step, 1 star-tracker update, along a 1°/s slew; the ideal head and the real one.
 fn sensors_advance(c: &mut Criterion, cat: &Arc<Catalogue>) {
     let slew = slew(0.1);
-    let mut s = Sensors::new(MagParams::default(), StarTrackerParams::default(), 3, cat.clone()).unwrap();
     let b_b = Vector3::new(2e-5, -1.5e-5, 3e-5);
-    s.initial_sample(&slew[0], &b_b);
-    let mut i = 0u64;
-    c.bench_function("sensors_advance_0.1s", |b| {
-        b.iter(|| {
-            let t0 = i as f64 * 0.1;
-            i += 1;
-            let t1 = i as f64 * 0.1;
-            s.advance(t0, t1, &slew[(i & 1023) as usize], &b_b);
-            black_box(s.mag().seq)
-        })
-    });
+    let rate = Vector3::new(0.6, -0.5, 0.62).normalize() * 1f64.to_radians();
+    let g = StarGeometry { omega_bn_b_rad_s: rate, ..StarGeometry::default() };
+    for (name, st) in [
+        ("sensors_advance_0.1s", StarTrackerParams::ideal()),
+        ("sensors_advance_0.1s_real", StarTrackerParams::default()),
+    ] {
+        let mut s = Sensors::new(MagParams::default(), st, 3, cat.clone()).unwrap();
+        s.initial_sample_with(0.0, &slew[0], &b_b, &g);
+        let mut i = 0u64;
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let t0 = i as f64 * 0.1;
+                i += 1;
+                let t1 = i as f64 * 0.1;
+                s.advance_with(t0, t1, &slew[(i & 1023) as usize], &b_b, &g);
+                black_box(s.mag().seq)
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench);

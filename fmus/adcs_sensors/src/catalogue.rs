@@ -401,6 +401,47 @@ impl Catalogue {
         n
     }
 
+    /// Same as [`Catalogue::brightest_in_cone`] among the stars `keep` accepts (a star tracker's
+    /// stars not hidden by the Earth), through the sky index: `keep` is asked only about stars of
+    /// the cone with V ≤ `vmag_limit` that could still enter the result. No allocation.
+    pub fn brightest_in_cone_where(
+        &self,
+        centre_n: &Vector3<f64>,
+        radius_rad: f64,
+        vmag_limit: f64,
+        out: &mut [usize],
+        mut keep: impl FnMut(&Star) -> bool,
+    ) -> usize {
+        let mut top = TopK::new(out.len());
+        let stars = &self.stars;
+        self.index.cone(centre_n, clamp_radius(radius_rad), |k| {
+            let s = &stars[k];
+            if s.vmag <= vmag_limit && top.would_accept(s.vmag, s.id) && keep(s) {
+                top.offer(s.vmag, s.id, k);
+            }
+        });
+        top.write(out)
+    }
+
+    /// Same as [`Catalogue::brightest_in_cone_where`] by scanning every star (tests only).
+    pub fn brightest_in_cone_where_brute_force(
+        &self,
+        centre_n: &Vector3<f64>,
+        radius_rad: f64,
+        vmag_limit: f64,
+        out: &mut [usize],
+        mut keep: impl FnMut(&Star) -> bool,
+    ) -> usize {
+        let cos_r = clamp_radius(radius_rad).cos();
+        let mut top = TopK::new(out.len());
+        for (k, s) in self.stars.iter().enumerate() {
+            if s.vmag <= vmag_limit && s.v_n.dot(centre_n) >= cos_r && keep(s) {
+                top.offer(s.vmag, s.id, k);
+            }
+        }
+        top.write(out)
+    }
+
     /// Same as [`Catalogue::brightest_in_cone`] by scanning every star (tests and benchmarks only).
     pub fn brightest_in_cone_brute_force(
         &self,

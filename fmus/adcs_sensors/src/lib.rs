@@ -3,7 +3,9 @@
 //! Nothing in this crate knows about FMI; `fmus/adcs_sensors/model` (the variable table) is the glue.
 //!
 //! - [`magnetometer`]: `b_meas = Q(sat(S_nl(S_asym(S(M_orth M_mis b_true))) + bias(t) + n(t)))`.
-//! - [`star_tracker`]: the 4 brightest catalogue stars in the FOV, 10″ noise, 5 Hz.
+//! - [`star_tracker`]: the 4 brightest catalogue stars in the FOV, 10″ noise, 5 Hz; the real head's
+//!   occultation, exclusions, rate limit and smear, acquisition, aberration and quaternion.
+//! - [`tracker_geometry`]: the tracker's geometry inputs and tests (Earth, Sun, Moon, aberration).
 //! - [`catalogue`], [`sky_index`]: the catalogue resource and its grid index.
 //! - [`noise`]: one seeded ChaCha8 stream per error source; white, random-walk, 1/f noise.
 //! - [`clock`]: sample instants `t_start + k·T` in integer ticks.
@@ -20,10 +22,12 @@ pub mod magnetometer;
 pub mod noise;
 pub mod sky_index;
 pub mod star_tracker;
+pub mod tracker_geometry;
 
 pub use catalogue::{Catalogue, ConeCache, Star, CATALOGUE_RESOURCE_NAME};
 pub use magnetometer::{MagOutput, MagParams, Magnetometer};
 pub use star_tracker::{StarOutput, StarTracker, StarTrackerParams, MAX_STARS};
+pub use tracker_geometry::{check_geometry, StarGeometry};
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -177,9 +181,20 @@ impl Sensors {
     /// The sample at `t_start_s` (FMI start time): re-seeds every stream and takes sample
     /// 0 of both sensors; later samples are at `t_start_s + k·period`.
     pub fn initial_sample_at(&mut self, t_start_s: f64, a_bn: &Matrix3<f64>, b_b_t: &Vector3<f64>) {
+        self.initial_sample_with(t_start_s, a_bn, b_b_t, &StarGeometry::default());
+    }
+
+    /// [`Sensors::initial_sample_at`] with the star tracker's geometry inputs.
+    pub fn initial_sample_with(
+        &mut self,
+        t_start_s: f64,
+        a_bn: &Matrix3<f64>,
+        b_b_t: &Vector3<f64>,
+        geom: &StarGeometry,
+    ) {
         self.mag.restart(self.seed, t_start_s);
         self.st.restart(self.seed, t_start_s);
-        self.advance(t_start_s, t_start_s, a_bn, b_b_t);
+        self.advance_with(t_start_s, t_start_s, a_bn, b_b_t, geom);
     }
 
     /// Takes every sample instant up to `t_to` not taken yet (normally those in
@@ -187,10 +202,25 @@ impl Sensors {
     /// A `t_to` that is not finite takes nothing. Cost is proportional to the number of
     /// sample instants; no allocation (the star tracker's cone cache allocates once, at the
     /// first update, which the initial sample takes).
+    /// The star tracker's geometry is the unconnected default ([`StarGeometry::default`]):
+    /// use [`Sensors::advance_with`] for the real head.
     #[inline]
-    pub fn advance(&mut self, _t_from: f64, t_to: f64, a_bn: &Matrix3<f64>, b_b_t: &Vector3<f64>) {
+    pub fn advance(&mut self, t_from: f64, t_to: f64, a_bn: &Matrix3<f64>, b_b_t: &Vector3<f64>) {
+        self.advance_with(t_from, t_to, a_bn, b_b_t, &StarGeometry::default());
+    }
+
+    /// [`Sensors::advance`] with the star tracker's geometry inputs (held over the step).
+    #[inline]
+    pub fn advance_with(
+        &mut self,
+        _t_from: f64,
+        t_to: f64,
+        a_bn: &Matrix3<f64>,
+        b_b_t: &Vector3<f64>,
+        geom: &StarGeometry,
+    ) {
         self.mag.advance_to(t_to, b_b_t);
-        self.st.advance_to(t_to, a_bn, &self.catalogue);
+        self.st.advance_to(t_to, a_bn, geom, &self.catalogue);
     }
 
     /// Refuses restored sensors (an FMU state) that these parameters, started at `t_start_s`,
@@ -257,8 +287,9 @@ mod tests {
         CAT.get_or_init(|| Arc::new(Catalogue::from_embedded_source().unwrap())).clone()
     }
 
+    /// The seed's sensors: the ideal star tracker (the tests of the real head are in star_tracker.rs).
     fn sensors(seed: u64) -> Sensors {
-        Sensors::new(MagParams::default(), StarTrackerParams::default(), seed, catalogue()).unwrap()
+        Sensors::new(MagParams::default(), StarTrackerParams::ideal(), seed, catalogue()).unwrap()
     }
 
     /// Slowly tumbling truth, a function of time.
@@ -390,7 +421,7 @@ mod tests {
         assert!(mag_differs > 0, "{mag_differs} of {}", a.len());
         let unquantised = |seed| {
             let p = MagParams { resolution_t: 0.0, ..Default::default() };
-            let mut s = Sensors::new(p, Default::default(), seed, catalogue()).unwrap();
+            let mut s = Sensors::new(p, StarTrackerParams::ideal(), seed, catalogue()).unwrap();
             let (a0, b0) = truth(0.0);
             s.initial_sample(&a0, &b0);
             (0..50)
@@ -425,7 +456,7 @@ mod tests {
             let (a0, b0) = truth(0.0);
             s.initial_sample_at(t0, &a0, &b0);
             let mut t = t0;
-            let (mag, st) = (MagParams::default(), StarTrackerParams::default());
+            let (mag, st) = (MagParams::default(), StarTrackerParams::ideal());
             assert_eq!(s.check_restored(mag.clone(), st.clone(), 5, t0, t), Ok(()));
             for i in 0..37 {
                 let (a, b) = truth(i as f64 * 0.1);

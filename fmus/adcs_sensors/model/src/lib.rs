@@ -9,7 +9,11 @@
 #![allow(clippy::approx_constant)]
 
 use adcs_fmi2::prelude::*;
-use adcs_sensors::{check_inputs, Catalogue, MagParams, Sensors, StarTrackerParams, CATALOGUE_RESOURCE_NAME};
+use adcs_sensors::tracker_geometry::{DEFAULT_MOON_N, DEFAULT_R_N_M, DEFAULT_SUN_N, DEFAULT_V_N_M_S};
+use adcs_sensors::{
+    check_geometry, check_inputs, Catalogue, MagParams, Sensors, StarGeometry, StarTrackerParams,
+    CATALOGUE_RESOURCE_NAME,
+};
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 use std::sync::Arc;
@@ -45,12 +49,12 @@ variables! {
     mag_valid: Bool = "mag_valid", Output(s.mag().valid), "A magnetometer sample is present";
     mag_seq: Int = "mag_seq", Output(s.mag().seq),
         "Magnetometer sample counter: +1 at each new sample (lets an importer tell new samples from held ones)";
-    st_n: Int = "st_n", Output(s.stars().n as i32) min 0 max 4 depends ["A_BN"], "Number of valid stars, 0..4";
-    st_s: RealMat<4, 3> = "st_s", Output(s.stars().s_b) unit "1" depends ["A_BN"],
+    st_n: Int = "st_n", Output(s.stars().n as i32) min 0 max 4 depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Number of valid stars, 0..4";
+    st_s: RealMat<4, 3> = "st_s", Output(s.stars().s_b) unit "1" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
         "Measured star directions, body axes; row k is star k (brightest first)";
-    st_v: RealMat<4, 3> = "st_v", Output(s.stars().v_n) unit "1" depends ["A_BN"], "Catalogue directions of the same stars, inertial axes";
-    st_id: IntVec<4> = "st_id", Output(s.stars().id) depends ["A_BN"], "Hipparcos catalogue number of each star (0 if none)";
-    st_vmag: RealVec<4> = "st_vmag", Output(s.stars().vmag) unit "mag" depends ["A_BN"], "Visual magnitude of each star";
+    st_v: RealMat<4, 3> = "st_v", Output(s.stars().v_n) unit "1" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Catalogue directions of the same stars, inertial axes";
+    st_id: IntVec<4> = "st_id", Output(s.stars().id) depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Hipparcos catalogue number of each star (0 if none)";
+    st_vmag: RealVec<4> = "st_vmag", Output(s.stars().vmag) unit "mag" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Visual magnitude of each star";
     st_seq: Int = "st_seq", Output(s.stars().seq), "Star tracker update counter: +1 at each new update";
 
     seed: Int = "seed", Parameter(p.seed via seed_streams, start 1),
@@ -85,7 +89,65 @@ variables! {
         "Per-star noise, 1 sigma per cross axis (<= 0.1 rad: the small-rotation model)";
     st_vmag_limit: Real = "st_vmag_limit", Parameter(p.st.vmag_limit) unit "mag" min -30.0 max 30.0, "Faintest star kept";
     st_misalignment: RealVec<3> = "st_misalignment", Parameter(p.st.misalignment_rad) unit "rad" display "deg" min -3.141592653589793 max 3.141592653589793,
-        "Star tracker mounting error, small rotation vector; boresight +Z_B when zero";
+        "Star tracker mounting error: rotation vector of the tracker frame relative to its nominal mount (the \
+         boresight st_boresight_B when zero)";
+
+    // the real star tracker (issue 17): appended, so that the value references above stay as they were
+    r_n: RealVec<3> = "r_N", Input(start DEFAULT_R_N_M) unit "m" display "km" min -1e10 max 1e10,
+        "Position from the plant, inertial (|r_N| above the Earth's surface, 6378.137 km; unconnected: the default \
+         orbit's initial position)";
+    v_n: RealVec<3> = "v_N", Input(start DEFAULT_V_N_M_S) unit "m/s" min -1.12e5 max 1.12e5,
+        "Velocity from the plant, inertial, for the aberration (|v_N| < 1.12e5 m/s; unconnected: the default orbit's \
+         initial velocity)";
+    omega_bn_b: RealVec<3> = "omega_BN_B", Input(start [0.0; 3]) unit "rad/s" display "deg/s" min -1e3 max 1e3,
+        "Body rate relative to N from the plant, body axes, for the rate limit and the smear (unconnected: 0)";
+    sun_n: RealVec<3> = "sun_N", Input(start DEFAULT_SUN_N) unit "1" min -1.1 max 1.1,
+        "Unit vector from the spacecraft to the Sun, inertial (|sun_N| = 1 within 1e-6; unconnected: the plant's at \
+         t = 0 of the default mission)";
+    moon_n: RealVec<3> = "moon_N", Input(start DEFAULT_MOON_N) unit "1" min -1.1 max 1.1,
+        "Unit vector from the spacecraft to the Moon, inertial (|moon_N| = 1 within 1e-6; unconnected: the plant's at \
+         t = 0 of the default mission)";
+
+    st_status: Int = "st_status", Output(s.stars().status) min 0 max 6 depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
+        "Star tracker status: 0 tracking, 1 Sun in its exclusion cone, 2 Earth, 3 Moon, 4 rate too high, 5 acquiring, \
+         6 fewer than 2 stars (the first that holds, in this order); st_n = 0 unless 0. st_ideal: 0 with a star, 6 without";
+    st_q: RealVec<4> = "st_q", Output(s.stars().q) unit "1" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
+        "Star tracker attitude quaternion, scalar last (q = [e sin(a/2), cos(a/2)], q4 >= 0), A(q) = (q4^2 - |q13|^2) I \
+         - 2 q4 [q13 x] + 2 q13 q13^T = A_BN as the tracker measures it (v_B = A(q) v_N; q-method of the stars output, \
+         st_s against st_v, equal weights); [0, 0, 0, 1] when st_q_valid is false";
+    st_q_valid: Bool = "st_q_valid", Output(s.stars().q_valid) depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
+        "st_q holds a solution (at least 2 non-parallel stars output)";
+
+    epoch_jd: Real = "epoch_jd", Parameter(p.st.epoch_jd_utc) unit "d" min 2415020.5 max 2488069.5,
+        "Julian date (UTC) of t = 0, as the plant's (1900-01-01 to before 2100-01-01): the Earth's orbital velocity \
+         for the aberration";
+    st_ideal: Bool = "st_ideal", Parameter(p.st.ideal),
+        "true: the seed's ideal tracker (no occultation, exclusion, rate limit, smear, acquisition or aberration), \
+         bit for bit as before";
+    st_boresight_b: RealVec<3> = "st_boresight_B", Parameter(p.st.boresight_b) unit "1" min -1.000001 max 1.000001,
+        "Nominal boresight, body axes (a unit vector within 1e-6, normalised); the nominal mount is the smallest \
+         rotation taking +Z_B to it";
+    st_sun_exclusion: Real = "st_sun_exclusion", Parameter(p.st.sun_exclusion_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
+        "No output with the Sun (in sight: not behind the Earth) closer than this to the boresight";
+    st_earth_exclusion: Real = "st_earth_exclusion", Parameter(p.st.earth_exclusion_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
+        "No output with the Earth's limb (with st_earth_atmosphere) closer than this to the boresight, or the \
+         boresight on the Earth";
+    st_moon_exclusion: Real = "st_moon_exclusion", Parameter(p.st.moon_exclusion_rad) unit "rad" display "deg" min 0.0 max 3.141592653589793,
+        "No output with the Moon (in sight) closer than this to the boresight";
+    st_earth_atmosphere: Real = "st_earth_atmosphere", Parameter(p.st.earth_atmosphere_m) unit "m" display "km" min 0.0 max 1e6,
+        "Height above the surface (R = 6378.137 km) that still occults a star and bounds the Earth's limb";
+    st_rate_max: Real = "st_rate_max", Parameter(p.st.rate_max_rad_s) unit "rad/s" display "deg/s" min 0.0 max 100.0,
+        "No output above this rate across the boresight (> 0)";
+    st_exposure: Real = "st_exposure", Parameter(p.st.exposure_s) unit "s" min 0.0 max 10.0,
+        "Exposure time: the smear of a star image is |omega x s| times it";
+    st_psf_width: Real = "st_psf_width", Parameter(p.st.psf_width_rad) unit "rad" display "arcsec" min 0.0 max 0.1,
+        "1 sigma width of a star image at rest (> 0): the smear's scale, sigma_along = st_sigma g^(3/4), \
+         sigma_across = st_sigma g^(1/4), g = 1 + L^2/(12 w^2)";
+    st_acquisition_time: Real = "st_acquisition_time", Parameter(p.st.acquisition_time_s) unit "s" min 0.0 max 1e6,
+        "Good conditions needed before the first output at the start and after any outage (counted in updates: \
+         st_acquisition_time / st_period, rounded up)";
+    st_aberration: Bool = "st_aberration", Parameter(p.st.aberration),
+        "st_s carries the stellar aberration of v_N plus the Earth's orbital velocity (st_v stays the catalogue's)";
 }
 
 /// `seed`: an FMI Integer; its 32 bits select the streams.
@@ -105,11 +167,19 @@ const MAX_SAMPLES_PER_STEP: f64 = 1e7;
 /// Default truth inputs, used when nothing is connected: a level attitude and a typical LEO field.
 const B_B_DEFAULT_T: [f64; 3] = [2.0e-5, -1.0e-5, 3.0e-5];
 
-fn inputs(v: &Vars, values: &Values) -> Result<(Matrix3<f64>, Vector3<f64>), String> {
+fn inputs(v: &Vars, values: &Values) -> Result<(Matrix3<f64>, Vector3<f64>, StarGeometry), String> {
     let a = values.get(v.a_bn);
     let b = values.get(v.b_b);
     check_inputs(&a, &b)?;
-    Ok((a, b))
+    let g = StarGeometry {
+        r_n_m: values.get(v.r_n),
+        v_n_m_s: values.get(v.v_n),
+        omega_bn_b_rad_s: values.get(v.omega_bn_b),
+        sun_n: values.get(v.sun_n),
+        moon_n: values.get(v.moon_n),
+    };
+    check_geometry(&g)?;
+    Ok((a, b, g))
 }
 
 impl Model for SensorsFmu {
@@ -119,7 +189,8 @@ impl Model for SensorsFmu {
         ModelInfo {
             model_identifier: "adcs_sensors",
             description: "ADCS sensors: fluxgate magnetometer with its full error model, and a vector-mode star \
-                          tracker over the Hipparcos bright stars (V <= 6.5) shipped in resources/",
+                          tracker over the Hipparcos bright stars (V <= 6.5) shipped in resources/, with a real head's Earth/Sun/Moon \
+                          exclusion, occultation, rate limit, acquisition, aberration and quaternion output (st_ideal: the seed's)",
             version: env!("CARGO_PKG_VERSION"),
             default_step_s: 0.1,
             default_stop_s: 17030.0,
@@ -144,8 +215,8 @@ impl Model for SensorsFmu {
     fn setup(&mut self, v: &Vars, values: &mut Values, t_start: f64, _log: &mut Log) -> Result<(), String> {
         let SensorParams { mag, st, seed } = v.read_params(values)?;
         let mut s = Sensors::new(mag, st, seed, self.catalogue.clone()).map_err(|e| e.to_string())?;
-        let (a, b) = inputs(v, values)?;
-        s.initial_sample_at(t_start, &a, &b);
+        let (a, b, g) = inputs(v, values)?;
+        s.initial_sample_with(t_start, &a, &b, &g);
         v.write_outputs(values, &s);
         self.sensors = Some(s);
         Ok(())
@@ -160,9 +231,9 @@ impl Model for SensorsFmu {
                 h / shortest
             ));
         }
-        let (a, b) = inputs(v, values)?;
+        let (a, b, g) = inputs(v, values)?;
         let s = self.sensors.as_mut().ok_or("the sensors are not initialised")?;
-        s.advance(t, t + h, &a, &b);
+        s.advance_with(t, t + h, &a, &b, &g);
         v.write_outputs(values, s);
         Ok(())
     }
