@@ -1,17 +1,33 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="adcs_sensors" guid="{a4ed3aff-7cd1-55d8-93c3-c92e93cda4de}" description="ADCS sensors: fluxgate magnetometer with its full error model, and a vector-mode star tracker over the Hipparcos bright stars (V &lt;= 6.5) shipped in resources/" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="adcs_sensors" guid="{edb260d0-4f0a-52da-b68e-903f5b8734de}" description="ADCS sensors: fluxgate magnetometer with its full error model, and a vector-mode star tracker over the Hipparcos bright stars (V &lt;= 6.5) shipped in resources/, with a real head&apos;s Earth/Sun/Moon exclusion, occultation, rate limit, acquisition, aberration and quaternion output (st_ideal: the seed&apos;s)" version="0.1.0" generationTool="adcs_fmi2 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="adcs_sensors" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
     </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="km" factor="0.001"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="km/s" factor="0.001"/>
+    </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="d">
+      <BaseUnit s="1" factor="86400"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
       <DisplayUnit name="arcsec" factor="206264.80624709636"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
     </Unit>
     <Unit name="T">
       <BaseUnit kg="1" s="-2" A="-1"/>
@@ -360,16 +376,156 @@
       <Real start="6" unit="mag" min="-30" max="30"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="st_misalignment[1]" valueReference="80" description="Star tracker mounting error, small rotation vector; boresight +Z_B when zero" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="st_misalignment[1]" valueReference="80" description="Star tracker mounting error: rotation vector of the tracker frame relative to its nominal mount (the boresight st_boresight_B when zero)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="st_misalignment[2]" valueReference="81" description="Star tracker mounting error, small rotation vector; boresight +Z_B when zero" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="st_misalignment[2]" valueReference="81" description="Star tracker mounting error: rotation vector of the tracker frame relative to its nominal mount (the boresight st_boresight_B when zero)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="st_misalignment[3]" valueReference="82" description="Star tracker mounting error, small rotation vector; boresight +Z_B when zero" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="st_misalignment[3]" valueReference="82" description="Star tracker mounting error: rotation vector of the tracker frame relative to its nominal mount (the boresight st_boresight_B when zero)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="r_N[1]" valueReference="83" description="Position from the plant, inertial (|r_N| above the Earth&apos;s surface, 6378.137 km; unconnected: the default orbit&apos;s initial position)" causality="input" variability="continuous">
+      <Real start="6740440" unit="m" displayUnit="km" min="-10000000000" max="10000000000"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="r_N[2]" valueReference="84" description="Position from the plant, inertial (|r_N| above the Earth&apos;s surface, 6378.137 km; unconnected: the default orbit&apos;s initial position)" causality="input" variability="continuous">
+      <Real start="0" unit="m" displayUnit="km" min="-10000000000" max="10000000000"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="r_N[3]" valueReference="85" description="Position from the plant, inertial (|r_N| above the Earth&apos;s surface, 6378.137 km; unconnected: the default orbit&apos;s initial position)" causality="input" variability="continuous">
+      <Real start="0" unit="m" displayUnit="km" min="-10000000000" max="10000000000"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="v_N[1]" valueReference="86" description="Velocity from the plant, inertial, for the aberration (|v_N| &lt; 1.12e5 m/s; unconnected: the default orbit&apos;s initial velocity)" causality="input" variability="continuous">
+      <Real start="0" unit="m/s" min="-112000" max="112000"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="v_N[2]" valueReference="87" description="Velocity from the plant, inertial, for the aberration (|v_N| &lt; 1.12e5 m/s; unconnected: the default orbit&apos;s initial velocity)" causality="input" variability="continuous">
+      <Real start="5949.477366838472" unit="m/s" min="-112000" max="112000"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="v_N[3]" valueReference="88" description="Velocity from the plant, inertial, for the aberration (|v_N| &lt; 1.12e5 m/s; unconnected: the default orbit&apos;s initial velocity)" causality="input" variability="continuous">
+      <Real start="4992.204264211737" unit="m/s" min="-112000" max="112000"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="omega_BN_B[1]" valueReference="89" description="Body rate relative to N from the plant, body axes, for the rate limit and the smear (unconnected: 0)" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s" displayUnit="deg/s" min="-1000" max="1000"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="omega_BN_B[2]" valueReference="90" description="Body rate relative to N from the plant, body axes, for the rate limit and the smear (unconnected: 0)" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s" displayUnit="deg/s" min="-1000" max="1000"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="omega_BN_B[3]" valueReference="91" description="Body rate relative to N from the plant, body axes, for the rate limit and the smear (unconnected: 0)" causality="input" variability="continuous">
+      <Real start="0" unit="rad/s" displayUnit="deg/s" min="-1000" max="1000"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="sun_N[1]" valueReference="92" description="Unit vector from the spacecraft to the Sun, inertial (|sun_N| = 1 within 1e-6; unconnected: the plant&apos;s at t = 0 of the default mission)" causality="input" variability="continuous">
+      <Real start="0.0536591863892843" unit="1" min="-1.1" max="1.1"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="sun_N[2]" valueReference="93" description="Unit vector from the spacecraft to the Sun, inertial (|sun_N| = 1 within 1e-6; unconnected: the plant&apos;s at t = 0 of the default mission)" causality="input" variability="continuous">
+      <Real start="-0.9161836205607944" unit="1" min="-1.1" max="1.1"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="sun_N[3]" valueReference="94" description="Unit vector from the spacecraft to the Sun, inertial (|sun_N| = 1 within 1e-6; unconnected: the plant&apos;s at t = 0 of the default mission)" causality="input" variability="continuous">
+      <Real start="-0.39715017956958615" unit="1" min="-1.1" max="1.1"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="moon_N[1]" valueReference="95" description="Unit vector from the spacecraft to the Moon, inertial (|moon_N| = 1 within 1e-6; unconnected: the plant&apos;s at t = 0 of the default mission)" causality="input" variability="continuous">
+      <Real start="0.8524657409777702" unit="1" min="-1.1" max="1.1"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="moon_N[2]" valueReference="96" description="Unit vector from the spacecraft to the Moon, inertial (|moon_N| = 1 within 1e-6; unconnected: the plant&apos;s at t = 0 of the default mission)" causality="input" variability="continuous">
+      <Real start="-0.47197868326981424" unit="1" min="-1.1" max="1.1"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="moon_N[3]" valueReference="97" description="Unit vector from the spacecraft to the Moon, inertial (|moon_N| = 1 within 1e-6; unconnected: the plant&apos;s at t = 0 of the default mission)" causality="input" variability="continuous">
+      <Real start="-0.22480721295837805" unit="1" min="-1.1" max="1.1"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="st_status" valueReference="98" description="Star tracker status: 0 tracking, 1 Sun in its exclusion cone, 2 Earth, 3 Moon, 4 rate too high, 5 acquiring, 6 fewer than 2 stars (the first that holds, in this order); st_n = 0 unless 0. st_ideal: 0 with a star, 6 without" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0" max="6"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="st_q[1]" valueReference="99" description="Star tracker attitude quaternion, scalar last (q = [e sin(a/2), cos(a/2)], q4 &gt;= 0), A(q) = (q4^2 - |q13|^2) I - 2 q4 [q13 x] + 2 q13 q13^T = A_BN as the tracker measures it (v_B = A(q) v_N; q-method of the stars output, st_s against st_v, equal weights); [0, 0, 0, 1] when st_q_valid is false" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="st_q[2]" valueReference="100" description="Star tracker attitude quaternion, scalar last (q = [e sin(a/2), cos(a/2)], q4 &gt;= 0), A(q) = (q4^2 - |q13|^2) I - 2 q4 [q13 x] + 2 q13 q13^T = A_BN as the tracker measures it (v_B = A(q) v_N; q-method of the stars output, st_s against st_v, equal weights); [0, 0, 0, 1] when st_q_valid is false" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="st_q[3]" valueReference="101" description="Star tracker attitude quaternion, scalar last (q = [e sin(a/2), cos(a/2)], q4 &gt;= 0), A(q) = (q4^2 - |q13|^2) I - 2 q4 [q13 x] + 2 q13 q13^T = A_BN as the tracker measures it (v_B = A(q) v_N; q-method of the stars output, st_s against st_v, equal weights); [0, 0, 0, 1] when st_q_valid is false" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="st_q[4]" valueReference="102" description="Star tracker attitude quaternion, scalar last (q = [e sin(a/2), cos(a/2)], q4 &gt;= 0), A(q) = (q4^2 - |q13|^2) I - 2 q4 [q13 x] + 2 q13 q13^T = A_BN as the tracker measures it (v_B = A(q) v_N; q-method of the stars output, st_s against st_v, equal weights); [0, 0, 0, 1] when st_q_valid is false" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="st_q_valid" valueReference="103" description="st_q holds a solution (at least 2 non-parallel stars output)" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="epoch_jd" valueReference="104" description="Julian date (UTC) of t = 0, as the plant&apos;s (1900-01-01 to before 2100-01-01): the Earth&apos;s orbital velocity for the aberration" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2461034.5" unit="d" min="2415020.5" max="2488069.5"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="st_ideal" valueReference="105" description="true: the seed&apos;s ideal tracker (no occultation, exclusion, rate limit, smear, acquisition or aberration), bit for bit as before" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="st_boresight_B[1]" valueReference="106" description="Nominal boresight, body axes (a unit vector within 1e-6, normalised); the nominal mount is the smallest rotation taking +Z_B to it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="1" min="-1.000001" max="1.000001"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="st_boresight_B[2]" valueReference="107" description="Nominal boresight, body axes (a unit vector within 1e-6, normalised); the nominal mount is the smallest rotation taking +Z_B to it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="1" min="-1.000001" max="1.000001"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="st_boresight_B[3]" valueReference="108" description="Nominal boresight, body axes (a unit vector within 1e-6, normalised); the nominal mount is the smallest rotation taking +Z_B to it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="1" min="-1.000001" max="1.000001"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="st_sun_exclusion" valueReference="109" description="No output with the Sun (in sight: not behind the Earth) closer than this to the boresight" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.6981317007977318" unit="rad" displayUnit="deg" min="0" max="3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="st_earth_exclusion" valueReference="110" description="No output with the Earth&apos;s limb (with st_earth_atmosphere) closer than this to the boresight, or the boresight on the Earth" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.4363323129985824" unit="rad" displayUnit="deg" min="0" max="3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="st_moon_exclusion" valueReference="111" description="No output with the Moon (in sight) closer than this to the boresight" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.17453292519943295" unit="rad" displayUnit="deg" min="0" max="3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="st_earth_atmosphere" valueReference="112" description="Height above the surface (R = 6378.137 km) that still occults a star and bounds the Earth&apos;s limb" causality="parameter" variability="fixed" initial="exact">
+      <Real start="100000" unit="m" displayUnit="km" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="st_rate_max" valueReference="113" description="No output above this rate across the boresight (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.03490658503988659" unit="rad/s" displayUnit="deg/s" min="0" max="100"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="st_exposure" valueReference="114" description="Exposure time: the smear of a star image is |omega x s| times it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1" unit="s" min="0" max="10"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="st_psf_width" valueReference="115" description="1 sigma width of a star image at rest (&gt; 0): the smear&apos;s scale, sigma_along = st_sigma g^(3/4), sigma_across = st_sigma g^(1/4), g = 1 + L^2/(12 w^2)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0002908882086657216" unit="rad" displayUnit="arcsec" min="0" max="0.1"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="st_acquisition_time" valueReference="116" description="Good conditions needed before the first output at the start and after any outage (counted in updates: st_acquisition_time / st_period, rounded up)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2" unit="s" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="st_aberration" valueReference="117" description="st_s carries the stellar aberration of v_N plus the Earth&apos;s orbital velocity (st_v stays the catalogue&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -413,47 +569,59 @@
       <Unknown index="49" dependencies=""/>
       <Unknown index="50" dependencies=""/>
       <Unknown index="51" dependencies=""/>
+      <Unknown index="99" dependencies=""/>
+      <Unknown index="100" dependencies=""/>
+      <Unknown index="101" dependencies=""/>
+      <Unknown index="102" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
+      <Unknown index="104" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="13" dependencies="10 11 12 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="14" dependencies="10 11 12 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="15" dependencies="10 11 12 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="16" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="17" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
-      <Unknown index="51" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83"/>
+      <Unknown index="13" dependencies="10 11 12 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="14" dependencies="10 11 12 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="15" dependencies="10 11 12 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="16" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="17" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="51" dependencies="52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 90 91 92 93 94 95 96 97 98 105 106 107 108 109 110 111 112 113 114 115 116 117 118"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -898,4 +898,244 @@ mod tests {
         }
         assert!(StarTrackerParams::ideal().validate().is_ok());
     }
+
+    /// The new parameters refuse what the model cannot honour, naming the variable, the value
+    /// and what is allowed; `epoch_jd` through adcs_core's `Epoch` (the plant's rule).
+    #[test]
+    fn bad_real_head_parameters_are_refused() {
+        let d = StarTrackerParams::default;
+        for (p, var) in [
+            (StarTrackerParams { boresight_b: Vector3::new(0.0, 0.0, 1.1), ..d() }, "st_boresight_B[3]"),
+            (StarTrackerParams { boresight_b: Vector3::new(0.5, 0.0, 0.5), ..d() }, "st_boresight_B"),
+            (StarTrackerParams { boresight_b: Vector3::new(f64::NAN, 0.0, 1.0), ..d() }, "st_boresight_B[1]"),
+            (StarTrackerParams { sun_exclusion_rad: -0.1, ..d() }, "st_sun_exclusion"),
+            (StarTrackerParams { earth_exclusion_rad: 4.0, ..d() }, "st_earth_exclusion"),
+            (StarTrackerParams { moon_exclusion_rad: f64::NAN, ..d() }, "st_moon_exclusion"),
+            (StarTrackerParams { earth_atmosphere_m: -1.0, ..d() }, "st_earth_atmosphere"),
+            (StarTrackerParams { rate_max_rad_s: 0.0, ..d() }, "st_rate_max"),
+            (StarTrackerParams { exposure_s: -0.1, ..d() }, "st_exposure"),
+            (StarTrackerParams { psf_width_rad: 0.0, ..d() }, "st_psf_width"),
+            (StarTrackerParams { acquisition_time_s: f64::INFINITY, ..d() }, "st_acquisition_time"),
+            (StarTrackerParams { epoch_jd_utc: 2_400_000.5, ..d() }, "epoch_jd"),
+            (StarTrackerParams { epoch_jd_utc: 2_488_069.5, ..d() }, "epoch_jd"),
+        ] {
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.variable, var);
+            assert!(e.to_string().contains("allowed") || e.to_string().contains("must be"), "{e}");
+        }
+        let e = StarTrackerParams { boresight_b: Vector3::new(0.5, 0.0, 0.5), ..d() }.validate().unwrap_err();
+        assert!(e.to_string().contains("norm 0.7071") && e.to_string().contains("1 ± 1e-6"), "{e}");
+        // a boresight within the tolerance is accepted (and normalised)
+        assert!(StarTrackerParams { boresight_b: Vector3::new(0.0, 0.0, 1.0 + 5e-7), ..d() }.validate().is_ok());
+    }
+
+    /// Truth: arithmetic. 2 s / 0.2 s = 10 updates (the quotient 9.999999999999998 counts as 10),
+    /// 0.5 s / 0.2 s = 3 (rounded up), 0 s = 0.
+    #[test]
+    fn acquisition_updates_round_up() {
+        let n = |t: f64, p: f64| {
+            StarTrackerParams { acquisition_time_s: t, period_s: p, ..Default::default() }.acquisition_updates()
+        };
+        assert_eq!((n(2.0, 0.2), n(0.5, 0.2), n(0.0, 0.2), n(0.6, 0.2), n(1.0, 0.1)), (10, 3, 0, 3, 10));
+    }
+
+    /// A geometry where the default head tracks at A_BN = I (boresight +Z_N): the spacecraft over
+    /// the north pole (the Earth behind), the Sun and the Moon away from the pole.
+    fn clear_sky() -> StarGeometry {
+        StarGeometry {
+            r_n_m: Vector3::new(0.0, 0.0, 7000e3),
+            sun_n: Vector3::x(),
+            moon_n: Vector3::y(),
+            ..StarGeometry::default()
+        }
+    }
+
+    /// Truth: the issue's rule, counted in updates. At the start N = 10 updates of status 5, the
+    /// 11th tracks (t = 2.0 s at 5 Hz); a rate above st_rate_max gives status 4 and st_n = 0, and
+    /// after it the head again needs 10 updates; every status ≠ 0 holds no star and no quaternion.
+    #[test]
+    fn acquisition_after_start_and_after_a_rate_outage() {
+        let cat = catalogue();
+        let mut st = StarTracker::new(StarTrackerParams::default(), 3).unwrap();
+        let g = clear_sky();
+        let fast = StarGeometry { omega_bn_b_rad_s: Vector3::new(0.0, 2.01f64.to_radians(), 0.0), ..g };
+        let mut statuses = Vec::new();
+        for k in 0..40 {
+            let geom = if (20..23).contains(&k) { &fast } else { &g };
+            st.measure(&Matrix3::identity(), geom, k as f64 * 0.2, &cat, Selection::Cached);
+            let o = st.output();
+            statuses.push(o.status);
+            if o.status != STATUS_TRACKING {
+                assert_eq!((o.n, o.q_valid, o.q), (0, false, [0.0, 0.0, 0.0, 1.0]));
+            } else {
+                assert_eq!(o.n, 4);
+                assert!(o.q_valid);
+            }
+        }
+        let mut expected = vec![5; 10];
+        expected.extend([0; 10]);
+        expected.extend([4; 3]);
+        expected.extend([5; 10]);
+        expected.extend([0; 7]);
+        assert_eq!(statuses, expected);
+        // the roll rate about the boresight is no rate across it
+        let roll = StarGeometry { omega_bn_b_rad_s: Vector3::new(0.0, 0.0, 0.5), ..g };
+        st.measure(&Matrix3::identity(), &roll, 8.0, &cat, Selection::Cached);
+        assert_eq!(st.output().status, STATUS_TRACKING);
+    }
+
+    /// Truth: the priority of the ICD (Sun, Earth, Moon, rate) with several conditions at once,
+    /// and the rule that a Sun or a Moon behind the Earth does not blind.
+    #[test]
+    fn status_priority() {
+        let st = StarTracker::new(StarTrackerParams::default(), 3).unwrap();
+        let b = Vector3::z();
+        let g = clear_sky();
+        let fast = Vector3::new(0.1, 0.0, 0.0);
+        let near_pole = Vector3::new(0.1, 0.0, 1.0).normalize(); // 5.7° from the boresight
+        assert_eq!(st.conditions(&b, &g), STATUS_TRACKING);
+        let all = StarGeometry { sun_n: near_pole, moon_n: near_pole, omega_bn_b_rad_s: fast, ..g };
+        assert_eq!(st.conditions(&b, &all), STATUS_SUN);
+        // the spacecraft over the north pole: the Earth at the nadir, the boresight at the zenith
+        // (90° + 68° from the limb): the Earth does not exclude, the Sun still does
+        let over = StarGeometry { r_n_m: Vector3::new(0.0, 0.0, 7000e3), ..all };
+        assert_eq!(st.conditions(&b, &over), STATUS_SUN);
+        // boresight on the horizon: the Earth's limb within 25°
+        let horizon = StarGeometry { r_n_m: Vector3::new(7000e3, 0.0, 0.0), ..all };
+        assert_eq!(st.conditions(&b, &horizon), STATUS_SUN);
+        let horizon_no_sun = StarGeometry { sun_n: Vector3::x(), ..horizon };
+        assert_eq!(st.conditions(&b, &horizon_no_sun), STATUS_EARTH);
+        let moon_rate = StarGeometry { sun_n: Vector3::x(), ..g };
+        let moon_rate = StarGeometry { moon_n: near_pole, ..moon_rate };
+        let moon_rate = StarGeometry { omega_bn_b_rad_s: fast, ..moon_rate };
+        assert_eq!(st.conditions(&b, &moon_rate), STATUS_MOON);
+        let rate = StarGeometry { moon_n: Vector3::y(), ..moon_rate };
+        assert_eq!(st.conditions(&b, &rate), STATUS_RATE);
+        // a Sun behind the Earth, 10° from the boresight, does not blind: the spacecraft at
+        // 7000 km on −X (the Earth's disc 65.7° in radius around +X, 67.7° with the atmosphere),
+        // the Sun 60° from +X, the boresight 70° from it (off the disc; the Earth's exclusion off)
+        let no_earth =
+            StarTracker::new(StarTrackerParams { earth_exclusion_rad: 0.0, ..Default::default() }, 3).unwrap();
+        let sun = Vector3::new(60f64.to_radians().cos(), 60f64.to_radians().sin(), 0.0);
+        let behind = StarGeometry { r_n_m: Vector3::new(-7000e3, 0.0, 0.0), sun_n: sun, ..g };
+        let bore = Vector3::new(70f64.to_radians().cos(), 70f64.to_radians().sin(), 0.0);
+        assert!(ray_blocked_by_sphere(&behind.r_n_m, &sun, R_EARTH_M));
+        assert_eq!(no_earth.conditions(&bore, &behind), STATUS_TRACKING);
+        let in_sight = StarGeometry { r_n_m: Vector3::new(7000e3, 0.0, 0.0), ..behind };
+        assert_eq!(no_earth.conditions(&bore, &in_sight), STATUS_SUN);
+    }
+
+    /// The real head with every effect switched off (no exclusion, no atmosphere, spacecraft
+    /// 1e12 m away so that the Earth hides no star, at rest, no aberration, no acquisition time)
+    /// gives the ideal head's outputs bit for bit whenever it tracks (truth: the ideal head).
+    #[test]
+    fn real_head_with_its_effects_off_is_the_ideal_one() {
+        let cat = catalogue();
+        let off = StarTrackerParams {
+            sun_exclusion_rad: 0.0,
+            earth_exclusion_rad: 0.0,
+            moon_exclusion_rad: 0.0,
+            earth_atmosphere_m: 0.0,
+            aberration: false,
+            acquisition_time_s: 0.0,
+            ..Default::default()
+        };
+        let mut real = StarTracker::new(off, 4).unwrap();
+        let mut ideal = StarTracker::new(StarTrackerParams::ideal(), 4).unwrap();
+        let g = StarGeometry { r_n_m: Vector3::new(1e12, 0.0, 0.0), ..StarGeometry::default() };
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let mut tracked = 0;
+        for k in 0..2000 {
+            let a = random_attitude(&mut rng);
+            real.measure(&a, &g, k as f64, &cat, Selection::Cached);
+            ideal.measure(&a, &g, k as f64, &cat, Selection::Cached);
+            if ideal.output().n >= 2 {
+                assert_eq!(real.output(), ideal.output());
+                tracked += 1;
+            } else {
+                assert_eq!(real.output().status, STATUS_FEW_STARS);
+            }
+        }
+        assert!(tracked > 1900);
+    }
+
+    /// Truth: the nominal mount takes the boresight onto +Z_M (1e-15) by the smallest rotation
+    /// (the angle between them), for general, axis and opposite directions; a tracker mounted on
+    /// +X_B sees at A_BN = I the stars around +X_N, which the brute force finds around A_SBᵀ ẑ.
+    #[test]
+    fn nominal_mount_and_boresight() {
+        for b in [
+            Vector3::x(),
+            -Vector3::z(),
+            Vector3::new(0.3, -0.4, 0.5).normalize(),
+            Vector3::new(1e-9, 0.0, -1.0).normalize(),
+        ] {
+            let a_mb = nominal_mount(&b).unwrap();
+            assert!((a_mb * b - Vector3::z()).amax() < 1e-15, "{b}");
+            assert!((a_mb * a_mb.transpose() - Matrix3::identity()).amax() < 1e-15);
+            assert!((a_mb.determinant() - 1.0).abs() < 1e-15);
+            if b.z > -0.99 {
+                let angle = adcs_core::attitude::principal_angle_of(&a_mb);
+                assert!((angle - b.z.acos()).abs() < 1e-12);
+            }
+        }
+        assert!(nominal_mount(&Vector3::z()).is_none());
+        let cat = catalogue();
+        let p = StarTrackerParams { boresight_b: Vector3::x(), sigma_rad: 0.0, ..StarTrackerParams::ideal() };
+        let mut st = StarTracker::new(p.clone(), 1).unwrap();
+        st.measure(&Matrix3::identity(), &StarGeometry::default(), 0.0, &cat, Selection::Indexed);
+        let mut b4 = [0usize; 4];
+        let nb = cat.brightest_in_cone_brute_force(&Vector3::x(), 0.5 * p.fov_rad, p.vmag_limit, &mut b4);
+        let o = st.output();
+        assert_eq!(o.n, nb);
+        for k in 0..o.n {
+            assert_eq!(o.id[k], cat.stars()[b4[k]].id);
+            assert!((o.s_b[k] - o.v_n[k]).amax() < 1e-15); // A_BN = I: body = inertial
+        }
+    }
+
+    /// Truth: the model's equations, σ_along = σ₀ g^{3/4}, σ_across = σ₀ g^{1/4},
+    /// g = 1 + L²/(12 w²); at rest both σ₀.
+    #[test]
+    fn smear_model_values() {
+        let (a, c) = smeared_sigmas(1.0, 0.0, 1.0);
+        assert_eq!((a, c), (1.0, 1.0));
+        let (a, c) = smeared_sigmas(2.0, 6.0, 1.0); // g = 4
+        assert!((a - 2.0 * 4f64.powf(0.75)).abs() < 1e-14 && (c - 2.0 * 4f64.powf(0.25)).abs() < 1e-14);
+    }
+
+    /// Truth: issue 15's rule: a restored tracker its parameters could not have reached is
+    /// refused (a forged status, count of good updates, stars with a status, quaternion).
+    #[test]
+    fn forged_real_head_states_are_refused() {
+        let cat = catalogue();
+        let mut st = StarTracker::new(StarTrackerParams::default(), 3).unwrap();
+        let g = clear_sky();
+        st.restart(3, 0.0);
+        for _ in 0..15 {
+            st.advance_to(st.clock().time_of(st.clock().next_index()), &Matrix3::identity(), &g, &cat);
+        }
+        let t = st.clock().time_of(st.clock().next_index() - 1);
+        let mut fresh = StarTracker::new(StarTrackerParams::default(), 3).unwrap();
+        fresh.restart(3, 0.0);
+        assert_eq!(st.output().status, STATUS_TRACKING);
+        assert_eq!(st.check_restored(&fresh, t), Ok(()));
+        let mut f = st.clone();
+        f.out.status = 7;
+        assert!(f.check_restored(&fresh, t).unwrap_err().contains("status is 7"));
+        let mut f = st.clone();
+        f.out.status = STATUS_EARTH;
+        assert!(f.check_restored(&fresh, t).unwrap_err().contains("st_n is 0 unless tracking"));
+        let mut f = st.clone();
+        f.good_updates = 100;
+        assert!(f.check_restored(&fresh, t).unwrap_err().contains("good updates after"));
+        let mut f = st.clone();
+        f.good_updates = 5;
+        assert!(f.check_restored(&fresh, t).unwrap_err().contains("tracks with"));
+        let mut f = st.clone();
+        f.out.q = [0.1, 0.0, 0.0, 1.0];
+        assert!(f.check_restored(&fresh, t).unwrap_err().contains("quaternion"));
+        let other = StarTracker::new(StarTrackerParams { rate_max_rad_s: 0.1, ..Default::default() }, 3).unwrap();
+        assert!(st.check_restored(&other, t).unwrap_err().contains("parameters"));
+    }
 }
