@@ -44,7 +44,19 @@ from fmpy.fmi2 import (
 from scipy import signal, stats
 from scipy.spatial.transform import Rotation
 
-from conftest import ROOT, Unit, _calloc, _free, unzipped
+from conftest import ROOT, _calloc, _free, unzipped
+from conftest import Unit as _Unit
+
+
+class Unit(_Unit):
+    """These tests check the seed's ideal tracker of MISSION.md ("Sensors"): st_ideal = true unless
+    a test sets it (issue 17; the real head is tested in tests/test_star_tracker_real.py)."""
+
+    def init(self, start=0.0, stop=None, **params):
+        if self.unit == UNIT:
+            params.setdefault("st_ideal", True)
+        return super().init(start, stop, **params)
+
 
 UNIT = "adcs_sensors"
 NT = 1e-9
@@ -345,9 +357,10 @@ def run_probe(ls, n=5):
     """Initialise an instance with default parameters, n steps of 0.2 s; returns (st_n, st_id)."""
     s = ls.slave
     s.setupExperiment(startTime=0.0)
+    vr = {v.name: v.valueReference for v in ls.md.modelVariables}
+    s.setBoolean([vr["st_ideal"]], [True])  # the seed's ideal tracker (issue 17)
     s.enterInitializationMode()
     s.exitInitializationMode()
-    vr = {v.name: v.valueReference for v in ls.md.modelVariables}
     for k in range(n):
         s.doStep(currentCommunicationPoint=0.2 * k, communicationStepSize=0.2)
     return s.getInteger([vr["st_n"]])[0], s.getInteger([vr[f"st_id[{i}]"] for i in range(1, 5)])
