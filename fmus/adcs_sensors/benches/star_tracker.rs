@@ -4,8 +4,10 @@
 //! Run: `cargo bench -p adcs_sensors --bench star_tracker`.
 
 use adcs_core::quaternion::Quat;
-use adcs_sensors::star_tracker::Selection;
-use adcs_sensors::{Catalogue, MagParams, Sensors, StarGeometry, StarTracker, StarTrackerParams};
+use adcs_sensors::star_tracker::{perturb_direction, Selection};
+use adcs_sensors::{
+    noise, Catalogue, ConeCache, MagParams, Sensors, StarGeometry, StarOutput, StarTracker, StarTrackerParams,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Matrix3, Vector3, Vector4};
 use rand::{Rng, SeedableRng};
@@ -37,6 +39,50 @@ fn slew(step_deg: f64) -> Vec<Matrix3<f64>> {
             )
         })
         .collect()
+}
+
+/// Today's update, the tracker before issue 17 (`StarTracker::measure` at 04182e6), copied from
+/// public pieces so that the ratio of the new heads to it is measured in one run: cone cache →
+/// the 4 brightest → 8 draws → isotropic perturbation → outputs (no status, no quaternion).
+struct TodayTracker {
+    a_sb: Matrix3<f64>,
+    rng: ChaCha8Rng,
+    cache: ConeCache,
+    out: StarOutput,
+}
+
+impl TodayTracker {
+    fn new(seed: u64) -> Self {
+        let p = StarTrackerParams::ideal();
+        TodayTracker {
+            a_sb: adcs_core::attitude::dcm_from_rotation_vector(&p.misalignment_rad),
+            rng: noise::stream(seed, noise::Source::StarTrackerNoise),
+            cache: ConeCache::default(),
+            out: StarOutput::default(),
+        }
+    }
+
+    fn measure(&mut self, a_bn: &Matrix3<f64>, catalogue: &Catalogue) {
+        let (half_fov, vmag_limit, sigma) = (30f64.to_radians(), 6.0, (10.0 / 3600.0f64).to_radians());
+        let a_sn = self.a_sb * a_bn;
+        let boresight_n = Vector3::new(a_sn[(2, 0)], a_sn[(2, 1)], a_sn[(2, 2)]);
+        let mut picked = [0usize; 4];
+        let n = catalogue.brightest_in_cone_cached(&mut self.cache, &boresight_n, half_fov, vmag_limit, &mut picked);
+        let mut w = [0.0f64; 8];
+        for x in w.iter_mut() {
+            *x = noise::std_normal(&mut self.rng);
+        }
+        let seq = self.out.seq.wrapping_add(1);
+        self.out = StarOutput { n, seq, ..StarOutput::default() };
+        for (slot, &k) in picked[..n].iter().enumerate() {
+            let star = &catalogue.stars()[k];
+            let s_s = a_sn * star.v_n;
+            self.out.s_b[slot] = perturb_direction(&s_s, sigma, w[2 * slot], w[2 * slot + 1]);
+            self.out.v_n[slot] = star.v_n;
+            self.out.id[slot] = star.id;
+            self.out.vmag[slot] = star.vmag;
+        }
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -89,10 +135,38 @@ fn star_tracker_update(c: &mut Criterion, cat: &Catalogue, atts: &[Matrix3<f64>]
         moon_exclusion_rad: 0.0,
         ..StarTrackerParams::default()
     };
-    for (name, params) in [
-        ("ideal_cached_tracking", StarTrackerParams::ideal()),
-        ("real_cached_tracking_no_exclusion", no_exclusion),
-        ("real_cached_tracking", StarTrackerParams::default()),
+    // A clear sky: over the north pole, the boresight circling 20° from +Z_N at 1°/s (0.2° per
+    // update), the Sun and the Moon on the equator: the real head tracks at every update (the
+    // path of every tracking update in a mission: conditions, the 4 brightest and their
+    // occultation tests, aberration, smear, q-method), as the ideal head does.
+    let tilt = adcs_core::attitude::dcm_from_rotation_vector(&Vector3::new(20f64.to_radians(), 0.0, 0.0));
+    let circle: Vec<Matrix3<f64>> = (0..1024)
+        .map(|k| tilt * adcs_core::attitude::dcm_from_rotation_vector(&(Vector3::z() * (0.2 * k as f64).to_radians())))
+        .collect();
+    let g_clear = StarGeometry {
+        r_n_m: Vector3::new(0.0, 0.0, 7000e3),
+        sun_n: Vector3::x(),
+        moon_n: -Vector3::x(),
+        omega_bn_b_rad_s: Vector3::new(0.0, 0.34, 0.94).normalize() * 1f64.to_radians(),
+        ..StarGeometry::default()
+    };
+    for (name, atts) in [("today_cached_tracking", &slew), ("today_cached_tracking_clear_sky", &circle)] {
+        let mut st = TodayTracker::new(7);
+        let mut k = 0usize;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) & 1023;
+                st.measure(black_box(&atts[k]), cat);
+                black_box(st.out.n)
+            })
+        });
+    }
+    for (name, params, atts, g) in [
+        ("ideal_cached_tracking", StarTrackerParams::ideal(), &slew, &g_slew),
+        ("real_cached_tracking_no_exclusion", no_exclusion, &slew, &g_slew),
+        ("real_cached_tracking", StarTrackerParams::default(), &slew, &g_slew),
+        ("ideal_cached_tracking_clear_sky", StarTrackerParams::ideal(), &circle, &g_clear),
+        ("real_cached_tracking_clear_sky", StarTrackerParams::default(), &circle, &g_clear),
     ] {
         let mut st = StarTracker::new(params, 7).unwrap();
         let mut k = 0usize;
@@ -101,10 +175,13 @@ fn star_tracker_update(c: &mut Criterion, cat: &Catalogue, atts: &[Matrix3<f64>]
             b.iter(|| {
                 k = (k + 1) & 1023;
                 t += 0.2;
-                st.measure(black_box(&slew[k]), &g_slew, t, cat, Selection::Cached);
+                st.measure(black_box(&atts[k]), g, t, cat, Selection::Cached);
                 black_box(st.output().n)
             })
         });
+        if name.ends_with("clear_sky") {
+            assert_eq!(st.output().n, 4, "{name}: status {}", st.output().status);
+        }
     }
     group.finish();
 }

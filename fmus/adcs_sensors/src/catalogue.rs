@@ -410,17 +410,10 @@ impl Catalogue {
         radius_rad: f64,
         vmag_limit: f64,
         out: &mut [usize],
-        mut keep: impl FnMut(&Star) -> bool,
+        keep: impl Fn(&Star) -> bool,
     ) -> usize {
-        let mut top = TopK::new(out.len());
         let stars = &self.stars;
-        self.index.cone(centre_n, clamp_radius(radius_rad), |k| {
-            let s = &stars[k];
-            if s.vmag <= vmag_limit && top.would_accept(s.vmag, s.id) && keep(s) {
-                top.offer(s.vmag, s.id, k);
-            }
-        });
-        top.write(out)
+        self.index.brightest_where(centre_n, clamp_radius(radius_rad), vmag_limit, out, |k| keep(&stars[k]))
     }
 
     /// Same as [`Catalogue::brightest_in_cone_where`] by scanning every star (tests only).
@@ -430,7 +423,7 @@ impl Catalogue {
         radius_rad: f64,
         vmag_limit: f64,
         out: &mut [usize],
-        mut keep: impl FnMut(&Star) -> bool,
+        keep: impl Fn(&Star) -> bool,
     ) -> usize {
         let cos_r = clamp_radius(radius_rad).cos();
         let mut top = TopK::new(out.len());
@@ -871,6 +864,27 @@ mod tests {
             let (mut a, mut b) = ([0usize; 6], [0usize; 6]);
             let na = cat.brightest_in_cone(&c, r, limit, &mut a[..want]);
             let nb = cat.brightest_in_cone_brute_force(&c, r, limit, &mut b[..want]);
+            assert_eq!((na, &a[..na]), (nb, &b[..nb]), "cone {c:?} r {r} limit {limit}");
+        }
+    }
+
+    /// Truth: the brute-force scan with the same predicate. 5000 cones, each with a random
+    /// sphere hiding part of the sky (the occultation test of a star tracker at a random
+    /// position), K = 1…6: the indexed filtered query gives the same stars in the same order.
+    #[test]
+    fn brightest_in_cone_where_equals_brute_force() {
+        let cat = catalogue();
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        for k in 0..5000 {
+            let c = random_unit(&mut rng);
+            let r = if k % 2 == 0 { 30f64.to_radians() } else { rng.random_range(0.0..2.0) };
+            let limit = rng.random_range(-1.0..7.0);
+            let want = 1 + k % 6;
+            let pos = random_unit(&mut rng) * rng.random_range(6.5e6..2e7);
+            let keep = |s: &Star| !crate::tracker_geometry::ray_blocked_by_sphere(&pos, &s.v_n, 6.478e6);
+            let (mut a, mut b) = ([0usize; 6], [0usize; 6]);
+            let na = cat.brightest_in_cone_where(&c, r, limit, &mut a[..want], keep);
+            let nb = cat.brightest_in_cone_where_brute_force(&c, r, limit, &mut b[..want], keep);
             assert_eq!((na, &a[..na]), (nb, &b[..nb]), "cone {c:?} r {r} limit {limit}");
         }
     }

@@ -223,6 +223,21 @@ impl SkyIndex {
     /// others, most of which the per-cell brightest magnitude (kept in a small array) then
     /// rules out without touching their stars.
     pub(crate) fn brightest(&self, c: &Vector3<f64>, radius: f64, vmag_limit: f64, out: &mut [usize]) -> usize {
+        self.brightest_where(c, radius, vmag_limit, out, |_| true)
+    }
+
+    /// Same as [`SkyIndex::brightest`] among the stars `keep(star index)` accepts (asked only
+    /// about stars of the cone that could still enter): a rejected star is skipped, the scan of
+    /// its cell goes on.
+    #[inline]
+    pub(crate) fn brightest_where(
+        &self,
+        c: &Vector3<f64>,
+        radius: f64,
+        vmag_limit: f64,
+        out: &mut [usize],
+        keep: impl Fn(usize) -> bool,
+    ) -> usize {
         if self.entries.is_empty() || out.is_empty() {
             return 0;
         }
@@ -242,7 +257,7 @@ impl SkyIndex {
                 if e.vmag > vmag_limit || !top.would_accept(e.vmag, e.id) {
                     break;
                 }
-                if dot(&e.v, &cv) >= cos_r {
+                if dot(&e.v, &cv) >= cos_r && keep(e.star as usize) {
                     top.offer(e.vmag, e.id, e.star as usize);
                 }
             }

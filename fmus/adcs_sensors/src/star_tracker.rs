@@ -28,7 +28,7 @@ use crate::catalogue::{Catalogue, ConeCache, Star};
 use crate::clock::SampleClock;
 use crate::noise::{self, std_normal, Source};
 use crate::tracker_geometry::{
-    aberrate, angle_to_limb, ray_blocked_by_sphere, EarthVelocityCache, StarGeometry, SPEED_OF_LIGHT_M_S,
+    aberrate_with, limb_within, ray_blocked_by_sphere, EarthVelocityCache, StarGeometry, SPEED_OF_LIGHT_M_S,
 };
 use crate::ParamError;
 use adcs_core::attitude::{dcm_from_rotation_vector, least_aligned_axis, skew};
@@ -311,9 +311,10 @@ pub fn perturb_smeared(
         return perturb_direction(s, sigma0, w1, w2);
     }
     let (sa, sc) = smeared_sigmas(sigma0, len, psf_width_rad);
-    let e_along = smear / rate;
+    let e_along = smear * (1.0 / rate);
     let e_across = s.cross(&e_along);
-    (s + sa * w1 * e_along + sc * w2 * e_across).normalize()
+    let p = s + sa * w1 * e_along + sc * w2 * e_across;
+    p * (1.0 / p.norm())
 }
 
 /// The nominal mount `A_MB`: the smallest rotation taking the unit vector `b` (body axes) onto
@@ -349,6 +350,10 @@ struct Derived {
     a_mb: Option<Matrix3<f64>>,
     cos_sun: f64,
     cos_moon: f64,
+    cos_earth: f64,
+    sin_earth: f64,
+    /// `st_rate_max²`.
+    rate_max_sq: f64,
     r_occult_m: f64,
     acquisition_updates: u64,
     epoch: Epoch,
@@ -384,6 +389,9 @@ impl StarTracker {
             a_mb,
             cos_sun: params.sun_exclusion_rad.cos(),
             cos_moon: params.moon_exclusion_rad.cos(),
+            cos_earth: params.earth_exclusion_rad.cos(),
+            sin_earth: params.earth_exclusion_rad.sin(),
+            rate_max_sq: params.rate_max_rad_s * params.rate_max_rad_s,
             r_occult_m: R_EARTH_M + params.earth_atmosphere_m,
             acquisition_updates: params.acquisition_updates(),
             epoch: Epoch::from_jd_utc(params.epoch_jd_utc).map_err(|e| ParamError {
@@ -606,6 +614,12 @@ impl StarTracker {
     /// through the Earth, without the atmosphere, hides them).
     #[inline]
     pub fn conditions(&self, boresight_n: &Vector3<f64>, geom: &StarGeometry) -> i32 {
+        self.conditions_with(boresight_n, geom, &(self.a_sb * geom.omega_bn_b_rad_s))
+    }
+
+    /// [`StarTracker::conditions`] with the rate in tracker axes `w_s = A_SB ω` given.
+    #[inline]
+    fn conditions_with(&self, boresight_n: &Vector3<f64>, geom: &StarGeometry, w_s: &Vector3<f64>) -> i32 {
         let d = &self.derived;
         let r = &geom.r_n_m;
         let b = boresight_n;
@@ -613,15 +627,14 @@ impl StarTracker {
         if in_cone(&geom.sun_n, d.cos_sun) && !ray_blocked_by_sphere(r, &geom.sun_n, R_EARTH_M) {
             return STATUS_SUN;
         }
-        if angle_to_limb(b, r, d.r_occult_m) < self.params.earth_exclusion_rad {
+        if limb_within(b, r, d.r_occult_m, self.params.earth_exclusion_rad, d.cos_earth, d.sin_earth) {
             return STATUS_EARTH;
         }
         if in_cone(&geom.moon_n, d.cos_moon) && !ray_blocked_by_sphere(r, &geom.moon_n, R_EARTH_M) {
             return STATUS_MOON;
         }
         // the rate across the boresight +Z_S: the X, Y components of ω in tracker axes
-        let w_s = self.a_sb * geom.omega_bn_b_rad_s;
-        if w_s.x.hypot(w_s.y) > self.params.rate_max_rad_s {
+        if w_s.x * w_s.x + w_s.y * w_s.y > self.derived.rate_max_sq {
             return STATUS_RATE;
         }
         STATUS_TRACKING
@@ -669,7 +682,8 @@ impl StarTracker {
         // 2. draws: every update, whatever the status
         let w = self.draws();
         // 3. exclusions and rate
-        let mut status = self.conditions(&boresight_n, geom);
+        let omega_s = self.a_sb * geom.omega_bn_b_rad_s;
+        let mut status = self.conditions_with(&boresight_n, geom, &omega_s);
         // 4. selection: visible stars; fewer than 2 is an outage
         let mut picked = [0usize; MAX_STARS];
         let mut n = 0;
@@ -700,14 +714,15 @@ impl StarTracker {
         } else {
             Vector3::zeros()
         };
-        let omega_s = self.a_sb * geom.omega_bn_b_rad_s;
+        let inv_gamma = (1.0 - beta.norm_squared()).sqrt();
+        let k_ab = 1.0 / (1.0 + inv_gamma);
         let (sigma, t_exp, psf) = (p.sigma_rad, p.exposure_s, p.psf_width_rad);
         let aberration = p.aberration;
         // 7. outputs
         self.out.n = n;
         for (slot, &k) in picked[..n].iter().enumerate() {
             let star = &catalogue.stars()[k];
-            let u_n = if aberration { aberrate(&star.v_n, &beta) } else { star.v_n };
+            let u_n = if aberration { aberrate_with(&star.v_n, &beta, inv_gamma, k_ab) } else { star.v_n };
             let s_s = a_sn * u_n;
             let smear = omega_s.cross(&s_s);
             let s_s = perturb_smeared(&s_s, &smear, sigma, t_exp, psf, w[2 * slot], w[2 * slot + 1]);
@@ -722,10 +737,14 @@ impl StarTracker {
     /// (st_s, st_v); valid with ≥ 2 non-parallel stars, otherwise the identity.
     fn solve_quaternion(&mut self) {
         let o = &mut self.out;
-        let sol = if o.n >= 2 { qmethod::solve(&o.s_b[..o.n], &o.v_n[..o.n], &[1.0; MAX_STARS][..o.n]) } else { None };
+        let sol = if o.n >= 2 {
+            qmethod::solve_quaternion(&o.s_b[..o.n], &o.v_n[..o.n], &[1.0; MAX_STARS][..o.n])
+        } else {
+            None
+        };
         match sol {
-            Some(s) => {
-                o.q = [s.q_bn.0[0], s.q_bn.0[1], s.q_bn.0[2], s.q_bn.0[3]];
+            Some(q) => {
+                o.q = [q.0[0], q.0[1], q.0[2], q.0[3]];
                 o.q_valid = true;
             }
             None => {

@@ -127,6 +127,36 @@ pub fn angle_to_limb(b: &Vector3<f64>, r: &Vector3<f64>, radius: f64) -> f64 {
     b.cross(&nadir).norm().atan2(b.dot(&nadir)) - (radius / rn).asin()
 }
 
+/// Whether the limb of the sphere of `radius` seen from `r` is closer than `margin` to the unit
+/// vector `b` (or `b` points at the disc): `angle_to_limb(b, r, radius) < margin`, decided
+/// without a transcendental function: with `sin ρ = R/|r|`, the condition is
+/// `∠(b, n̂) < ρ + margin`, i.e. `b·n̂ > cos(ρ + margin)` when `ρ + margin < π` (always otherwise),
+/// `cos(ρ + m) = cos ρ cos m − sin ρ sin m`. `cos_margin`, `sin_margin` are those of `margin`
+/// (in [0, π]). From inside the sphere: always.
+#[inline]
+pub fn limb_within(
+    b: &Vector3<f64>,
+    r: &Vector3<f64>,
+    radius: f64,
+    margin: f64,
+    cos_margin: f64,
+    sin_margin: f64,
+) -> bool {
+    let r2 = r.x * r.x + r.y * r.y + r.z * r.z;
+    if r2 <= radius * radius {
+        return true;
+    }
+    let rn = r2.sqrt();
+    let sin_rho = radius / rn;
+    let cos_rho = (1.0 - sin_rho * sin_rho).sqrt();
+    // ρ + margin ≥ π ⇔ margin ≥ π − ρ ⇔ cos margin ≤ −cos ρ (both angles in [0, π])
+    if margin > 0.0 && cos_margin <= -cos_rho {
+        return true;
+    }
+    let cos_limit = cos_rho * cos_margin - sin_rho * sin_margin;
+    -(b.x * r.x + b.y * r.y + b.z * r.z) / rn > cos_limit
+}
+
 /// The apparent direction of a star of (unit) catalogue direction `u` for an observer of velocity
 /// `β = v/c` relative to the frame of the catalogue (special relativity, the aberration of SOFA's
 /// `iauAb` without its light-deflection term):
@@ -134,8 +164,16 @@ pub fn angle_to_limb(b: &Vector3<f64>, r: &Vector3<f64>, radius: f64) -> f64 {
 #[inline]
 pub fn aberrate(u: &Vector3<f64>, beta: &Vector3<f64>) -> Vector3<f64> {
     let inv_gamma = (1.0 - beta.norm_squared()).sqrt();
+    aberrate_with(u, beta, inv_gamma, 1.0 / (1.0 + inv_gamma))
+}
+
+/// [`aberrate`] with `1/γ` and `1/(1 + 1/γ)` of the velocity given (once per update for all
+/// stars). The expression is a unit vector divided by `1 + u·β` (exact in special relativity),
+/// so the division replaces a normalisation.
+#[inline]
+pub fn aberrate_with(u: &Vector3<f64>, beta: &Vector3<f64>, inv_gamma: f64, k: f64) -> Vector3<f64> {
     let ub = u.dot(beta);
-    (u * inv_gamma + beta * (1.0 + ub / (1.0 + inv_gamma))).normalize()
+    (u * inv_gamma + beta * (1.0 + ub * k)) * (1.0 / (1.0 + ub))
 }
 
 /// Half the span of the central difference of the Sun's position that gives the Earth's
@@ -216,6 +254,42 @@ mod tests {
         assert!((u.x.atan2(u.y) - 1e-4).abs() < 1e-12);
         assert!((aberrate(&Vector3::x(), &beta) - Vector3::x()).norm() < 1e-16);
         assert_eq!(aberrate(&Vector3::z(), &Vector3::zeros()), Vector3::z());
+        // the result is a unit vector (1e-15) for any direction, at 20 times the LEO speed
+        let beta = Vector3::new(0.3, -0.7, 0.2) * 2e-3;
+        for u in [Vector3::x(), -Vector3::y(), Vector3::new(1.0, 2.0, -2.0).normalize(), -beta.normalize()] {
+            assert!((aberrate(&u, &beta).norm() - 1.0).abs() < 1e-15);
+        }
+    }
+
+    /// Truth: `angle_to_limb(..) < margin` (the atan2 form) for 200 000 random geometries with
+    /// the decision more than 1e-12 rad from the threshold; from inside the sphere: always.
+    #[test]
+    fn limb_within_is_the_angle_test() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let unit = |rng: &mut rand_chacha::ChaCha8Rng| {
+            Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                .normalize()
+        };
+        let radius = R_EARTH_M + 100e3;
+        let mut checked = 0;
+        for k in 0..200_000 {
+            let r = unit(&mut rng) * rng.random_range(6.5e6..5e7);
+            let b = unit(&mut rng);
+            let margin = if k % 10 == 0 { 0.0 } else { rng.random_range(0.0..std::f64::consts::PI) };
+            let angle = angle_to_limb(&b, &r, radius);
+            if (angle - margin).abs() < 1e-12 {
+                continue;
+            }
+            checked += 1;
+            assert_eq!(
+                limb_within(&b, &r, radius, margin, margin.cos(), margin.sin()),
+                angle < margin,
+                "{r} {b} {margin}"
+            );
+        }
+        assert!(checked > 199_000);
+        assert!(limb_within(&Vector3::z(), &Vector3::new(6.4e6, 0.0, 0.0), radius, 0.0, 1.0, 0.0));
     }
 
     /// Truth: the Earth's mean orbital speed 2π AU / sidereal year ≈ 29.78 km/s, within the

@@ -42,6 +42,39 @@ pub struct QmSolution {
 /// `w[i]` (1/σᵢ²). Vectors are normalised here. Returns `None` with fewer than two valid
 /// pairs, when all body (or inertial) vectors are parallel, or on non-finite input.
 pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<QmSolution> {
+    let d = davenport::<true, true>(s_b, v_n, w)?;
+    let cov = d.info.try_inverse()?;
+    Some(QmSolution {
+        q_bn: d.q,
+        a_bn: d.q.to_dcm(),
+        cov_b_rad2: 0.5 * (cov + cov.transpose()),
+        loss: d.lambda0 - d.lambda_max,
+    })
+}
+
+/// The optimal quaternion of [`solve`] alone, without the covariance, the DCM and the loss, for
+/// vectors that are **unit already** (they are not normalised again; a zero or non-finite one
+/// is still refused): the star tracker's `st_q`. For unit vectors the same quaternion as
+/// [`solve`]'s to rounding (1e-12: the eigenvector amplifies the 1e-16 of the vectors), `None` in the same cases.
+pub fn solve_quaternion(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Quat> {
+    davenport::<false, false>(s_b, v_n, w).map(|d| d.q)
+}
+
+/// What [`solve`] and [`solve_quaternion`] share: the quaternion, λ₀, λ_max and (when `INFO`)
+/// the information matrix Σ aᵢ (I − sᵢ sᵢᵀ); the vectors normalised when `NORMALISE`.
+struct Davenport {
+    q: Quat,
+    lambda0: f64,
+    lambda_max: f64,
+    info: Matrix3<f64>,
+}
+
+#[inline(always)]
+fn davenport<const INFO: bool, const NORMALISE: bool>(
+    s_b: &[Vector3<f64>],
+    v_n: &[Vector3<f64>],
+    w: &[f64],
+) -> Option<Davenport> {
     let n = s_b.len().min(v_n.len()).min(w.len());
     if n < 2 {
         return None;
@@ -50,6 +83,7 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
     let mut z = Vector3::zeros();
     let mut info = Matrix3::zeros();
     let mut lambda0 = 0.0;
+    let min_sep2 = MIN_SEPARATION_SIN * MIN_SEPARATION_SIN;
     let mut best_sep_b: f64 = 0.0;
     let mut best_sep_n: f64 = 0.0;
     // the normalised vectors so far (up to 4 on the stack; more are normalised again)
@@ -60,14 +94,23 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
         if !(wi.is_finite() && wi > 0.0) {
             return None;
         }
-        let (ns, nv) = (si.norm(), vi.norm());
+        let (ns, nv) = if NORMALISE { (si.norm(), vi.norm()) } else { (si.norm_squared(), vi.norm_squared()) };
         if !(ns.is_finite() && nv.is_finite() && ns > 0.0 && nv > 0.0) {
             return None;
         }
-        let (si, vi) = (si / ns, vi / nv);
+        let (si, vi) = if NORMALISE { (si / ns, vi / nv) } else { (si, vi) };
         for j in 0..i {
-            let (sj, vj) =
-                if j < 4 { (unit_b[j], unit_n[j]) } else { (s_b[j] / s_b[j].norm(), v_n[j] / v_n[j].norm()) };
+            // the separations only decide `≥ the limit`: once both are, the other pairs change nothing
+            if best_sep_b >= min_sep2 && best_sep_n >= min_sep2 {
+                break;
+            }
+            let (sj, vj) = if j < 4 {
+                (unit_b[j], unit_n[j])
+            } else if NORMALISE {
+                (s_b[j] / s_b[j].norm(), v_n[j] / v_n[j].norm())
+            } else {
+                (s_b[j], v_n[j])
+            };
             // squared sines (compared with the squared limit below: no square roots)
             best_sep_b = best_sep_b.max(si.cross(&sj).norm_squared());
             best_sep_n = best_sep_n.max(vi.cross(&vj).norm_squared());
@@ -78,10 +121,11 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
         }
         b += wi * si * vi.transpose();
         z += wi * si.cross(&vi);
-        info += wi * (Matrix3::identity() - si * si.transpose());
+        if INFO {
+            info += wi * (Matrix3::identity() - si * si.transpose());
+        }
         lambda0 += wi;
     }
-    let min_sep2 = MIN_SEPARATION_SIN * MIN_SEPARATION_SIN;
     if best_sep_b < min_sep2 || best_sep_n < min_sep2 {
         return None;
     }
@@ -103,13 +147,7 @@ pub fn solve(s_b: &[Vector3<f64>], v_n: &[Vector3<f64>], w: &[f64]) -> Option<Qm
     if q.scalar() < 0.0 {
         q = Quat(-q.0);
     }
-    let cov = info.try_inverse()?;
-    Some(QmSolution {
-        q_bn: q,
-        a_bn: q.to_dcm(),
-        cov_b_rad2: 0.5 * (cov + cov.transpose()),
-        loss: lambda0 - lambda_max,
-    })
+    Some(Davenport { q, lambda0, lambda_max, info })
 }
 
 /// The eigenvector (any norm, any sign) and eigenvalue of the largest eigenvalue of `k` by a
@@ -298,6 +336,31 @@ mod tests {
         }
         eprintln!("direct vs decomposition: quaternion {worst_q:.1e}, λ_max {worst_l:.1e} relative");
         assert!(worst_q < 1e-12 && worst_l < 1e-13, "{worst_q:e} {worst_l:e}");
+    }
+
+    /// `solve_quaternion` is `solve`'s quaternion to 1e-12 (and None in the same cases) for unit
+    /// vectors: noisy sets of 2 to 4 stars at 500 attitudes.
+    #[test]
+    fn quaternion_alone_is_the_solution_s() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        for case in 0..500 {
+            let axis: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(&mut rng));
+            let a = dcm_from_rotation_vector(&(axis.normalize() * 3.0 * (case as f64 * 0.37).sin()));
+            let n = 2 + case % 3;
+            let s: Vec<Vector3<f64>> = stars()[..n]
+                .iter()
+                .map(|si| {
+                    let e: Vector3<f64> = Vector3::from_fn(|_, _| StandardNormal.sample(&mut rng));
+                    (si + e * 10.0 * ARCSEC).normalize()
+                })
+                .collect();
+            let v: Vec<Vector3<f64>> = stars()[..n].iter().map(|si| a.transpose() * si).collect();
+            let w = vec![1.0; n];
+            let (q, full) = (solve_quaternion(&s, &v, &w).unwrap(), solve(&s, &v, &w).unwrap().q_bn);
+            assert!((q.0 - full.0).amax() < 1e-12, "{q:?} {full:?}");
+        }
+        let s = stars();
+        assert_eq!(solve_quaternion(&[s[0], s[0]], &[s[0], s[0]], &[1.0, 1.0]), None);
     }
 
     /// Truth: the problem statement — fewer than two, or parallel, vectors are refused.
