@@ -33,11 +33,17 @@ STARS_N = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [0.6, 0.8, 0]], dtype=float
 R = rot(1, 0.4)
 GNC_STARS = {"mag_valid": 1, "mag_seq": 1, "st_n": 4, "st_seq": 1, "st_v": STARS_N, "st_s": (A1 @ STARS_N.T).T, "h_rw": 0.1}
 
+# the real star tracker's geometry in which it tracks at A_BN = I and A1 (boresight near +Z_N)
+SENSORS_CLEAR = {"r_N": [0.0, 0.0, 7e6], "sun_N": [1.0, 0.0, 0.0], "moon_N": [0.0, 1.0, 0.0]}
+
 POINTING_AT_T0 = {"handover_dwell": 0.0, "mekf_p0_att": 1e-5, "mekf_p0_rate": 1e-6}
 # unit -> list of (parameters, nominal inputs): the cases the perturbations start from
 CASES = {
     "adcs_plant": [({}, {}), ({"omega0_BN_B": [0.01, -0.02, 0.03], "h_rw0": 0.2}, {})],
-    "adcs_sensors": [({}, {}), ({}, {"A_BN": A1}), ({"st_fov": 0.05}, {})],  # a narrow cone: fewer stars
+    "adcs_sensors": [({"st_ideal": True}, {}), ({"st_ideal": True}, {"A_BN": A1}),
+                     ({"st_ideal": True, "st_fov": 0.05}, {}),  # a narrow cone: fewer stars
+                     # the real head (issue 17), tracking at t0: no acquisition time, over the north pole
+                     ({"st_acquisition_time": 0.0}, SENSORS_CLEAR), ({"st_acquisition_time": 0.0}, {**SENSORS_CLEAR, "A_BN": A1})],
     "adcs_gnc": [
         ({}, GNC_STARS),
         # a filter converged at once and no dwell: POINTING (and its commands) already at t0
@@ -51,7 +57,11 @@ CASES = {
 # unit -> input -> the values it is perturbed to, one run each
 PERTURBATIONS = {
     "adcs_plant": {"m_cmd": [[1.0, -2.0, 3.0]], "rw_torque_cmd": [0.01, -0.002]},
-    "adcs_sensors": {"A_BN": [A1, rot(1, 1.2)], "b_B": [[3e-5, 1e-5, -2e-5]]},
+    "adcs_sensors": {"A_BN": [A1, rot(1, 1.2)], "b_B": [[3e-5, 1e-5, -2e-5]],
+                     # the real head: the Earth in view, another velocity (aberration), a rate (smear,
+                     # then above the limit), the Sun and the Moon on the boresight
+                     "r_N": [[7e6, 0.0, 0.0]], "v_N": [[7500.0, 0.0, 0.0]], "omega_BN_B": [[1e-3, 0, 0], [0.1, 0, 0]],
+                     "sun_N": [[0.0, 0.0, 1.0]], "moon_N": [[0.0, 0.0, 1.0]]},
     "adcs_gnc": {
         "mag_b": [[3e-5, 1e-5, -2e-5], [-2e-5, 1e-5, -3e-5]],  # the second one reversed: gated out
         "mag_valid": [0, 1],

@@ -19,7 +19,7 @@ def crc_fixed(data: bytes) -> bytes:
 
 def test_a_forged_sensors_state_with_a_valid_checksum_is_refused():
     """The issue's reproduction: a serialised sensors state with `mag_period` (a double at byte
-    952, the magnetometer's sample clock) changed to -0.1 and the CRC-32 recomputed. Accepted
+    1197, the magnetometer's sample clock; 952 before issue 17 added variables) changed to -0.1 and the CRC-32 recomputed. Accepted
     before, and fmi2DoStep then never returned; now fmi2DeSerializeFMUstate refuses it, and
     the instance is in the error state."""
     u = Unit("adcs_sensors", logging_on=True)
@@ -28,8 +28,8 @@ def test_a_forged_sensors_state_with_a_valid_checksum_is_refused():
         u.step(0.1)
         s = u.slave.getFMUstate()
         data = bytes(u.slave.serializeFMUstate(s))
-        assert struct.unpack("<d", data[952:960]) == (0.1,), "the layout of the state changed: update the offset"
-        forged = crc_fixed(data[:952] + struct.pack("<d", -0.1) + data[960:])
+        assert struct.unpack("<d", data[1197:1205]) == (0.1,), "the layout of the state changed: update the offset"
+        forged = crc_fixed(data[:1197] + struct.pack("<d", -0.1) + data[1205:])
         with pytest.raises(FMICallException):
             u.slave.deSerializeFMUstate(forged)
         assert "fmi2DeSerializeFMUstate: state refused" in u.log_text(), u.log_text()

@@ -49,12 +49,12 @@ variables! {
     mag_valid: Bool = "mag_valid", Output(s.mag().valid), "A magnetometer sample is present";
     mag_seq: Int = "mag_seq", Output(s.mag().seq),
         "Magnetometer sample counter: +1 at each new sample (lets an importer tell new samples from held ones)";
-    st_n: Int = "st_n", Output(s.stars().n as i32) min 0 max 4 depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Number of valid stars, 0..4";
+    st_n: Int = "st_n", Output(s.stars().n as i32) min 0 max 4 depends ["A_BN", "r_N", "omega_BN_B", "sun_N", "moon_N"], "Number of valid stars, 0..4";
     st_s: RealMat<4, 3> = "st_s", Output(s.stars().s_b) unit "1" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
         "Measured star directions, body axes; row k is star k (brightest first)";
-    st_v: RealMat<4, 3> = "st_v", Output(s.stars().v_n) unit "1" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Catalogue directions of the same stars, inertial axes";
-    st_id: IntVec<4> = "st_id", Output(s.stars().id) depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Hipparcos catalogue number of each star (0 if none)";
-    st_vmag: RealVec<4> = "st_vmag", Output(s.stars().vmag) unit "mag" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"], "Visual magnitude of each star";
+    st_v: RealMat<4, 3> = "st_v", Output(s.stars().v_n) unit "1" depends ["A_BN", "r_N", "omega_BN_B", "sun_N", "moon_N"], "Catalogue directions of the same stars, inertial axes";
+    st_id: IntVec<4> = "st_id", Output(s.stars().id) depends ["A_BN", "r_N", "omega_BN_B", "sun_N", "moon_N"], "Hipparcos catalogue number of each star (0 if none)";
+    st_vmag: RealVec<4> = "st_vmag", Output(s.stars().vmag) unit "mag" depends ["A_BN", "r_N", "omega_BN_B", "sun_N", "moon_N"], "Visual magnitude of each star";
     st_seq: Int = "st_seq", Output(s.stars().seq), "Star tracker update counter: +1 at each new update";
 
     seed: Int = "seed", Parameter(p.seed via seed_streams, start 1),
@@ -108,14 +108,14 @@ variables! {
         "Unit vector from the spacecraft to the Moon, inertial (|moon_N| = 1 within 1e-6; unconnected: the plant's at \
          t = 0 of the default mission)";
 
-    st_status: Int = "st_status", Output(s.stars().status) min 0 max 6 depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
+    st_status: Int = "st_status", Output(s.stars().status) min 0 max 6 depends ["A_BN", "r_N", "omega_BN_B", "sun_N", "moon_N"],
         "Star tracker status: 0 tracking, 1 Sun in its exclusion cone, 2 Earth, 3 Moon, 4 rate too high, 5 acquiring, \
          6 fewer than 2 stars (the first that holds, in this order); st_n = 0 unless 0. st_ideal: 0 with a star, 6 without";
     st_q: RealVec<4> = "st_q", Output(s.stars().q) unit "1" depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
         "Star tracker attitude quaternion, scalar last (q = [e sin(a/2), cos(a/2)], q4 >= 0), A(q) = (q4^2 - |q13|^2) I \
          - 2 q4 [q13 x] + 2 q13 q13^T = A_BN as the tracker measures it (v_B = A(q) v_N; q-method of the stars output, \
          st_s against st_v, equal weights); [0, 0, 0, 1] when st_q_valid is false";
-    st_q_valid: Bool = "st_q_valid", Output(s.stars().q_valid) depends ["A_BN", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N"],
+    st_q_valid: Bool = "st_q_valid", Output(s.stars().q_valid) depends ["A_BN", "r_N", "omega_BN_B", "sun_N", "moon_N"],
         "st_q holds a solution (at least 2 non-parallel stars output)";
 
     epoch_jd: Real = "epoch_jd", Parameter(p.st.epoch_jd_utc) unit "d" min 2415020.5 max 2488069.5,
