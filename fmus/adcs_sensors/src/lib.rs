@@ -509,6 +509,56 @@ mod tests {
         send_sync::<Sensors>();
     }
 
+    /// The real head along a fast, unphysical orbit (the Earth sweeping through the view, the
+    /// rate rising above the limit): its statuses 0, 2, 4 and 5 all occur in 2000 steps.
+    fn real_geometry(i: usize) -> StarGeometry {
+        let a = (i as f64 * 0.4).to_radians();
+        StarGeometry {
+            r_n_m: Vector3::new(6878e3 * a.cos(), 6878e3 * a.sin(), 0.0),
+            v_n_m_s: Vector3::new(-7600.0 * a.sin(), 7600.0 * a.cos(), 0.0),
+            omega_bn_b_rad_s: Vector3::new(1.0, -0.5, 0.2).normalize() * (3f64.to_radians() * (i % 600) as f64 / 600.0),
+            ..StarGeometry::default()
+        }
+    }
+
+    /// The real head's state (acquisition count, status, quaternion; the cone and Earth-velocity
+    /// caches are not part of it) through JSON and postcard continues bit-identically, and every
+    /// state along its history passes `check_restored` (truth: issue 15's rule, a state its
+    /// parameters reached is accepted).
+    #[test]
+    fn real_head_state_restores_and_continues_identically() {
+        let st = StarTrackerParams::default();
+        let mut s = Sensors::new(MagParams::default(), st.clone(), 5, catalogue()).unwrap();
+        let (a0, b0) = truth(0.0);
+        s.initial_sample_with(0.0, &a0, &b0, &real_geometry(0));
+        let mut seen = [0usize; 7];
+        let mut copies: Vec<Sensors> = Vec::new();
+        for i in 0..2000 {
+            let (a, b) = truth(i as f64 * 0.1);
+            let t = (i + 1) as f64 * 0.1;
+            s.advance_with(i as f64 * 0.1, t, &a, &b, &real_geometry(i));
+            seen[s.stars().status as usize] += 1;
+            assert_eq!(s.check_restored(MagParams::default(), st.clone(), 5, 0.0, t), Ok(()), "step {i}");
+            for (j, c) in copies.iter_mut().enumerate() {
+                c.advance_with(i as f64 * 0.1, t, &a, &b, &real_geometry(i));
+                assert_eq!(snap(c), snap(&s), "copy {j} ({}) at step {i}", ["JSON", "postcard"][j % 2]);
+                assert_eq!(c.stars(), s.stars());
+            }
+            if i % 250 == 0 {
+                let json = serde_json::to_string(&s).unwrap();
+                let mut c: Sensors = serde_json::from_str(&json).unwrap();
+                c.attach_catalogue(catalogue());
+                copies.push(c);
+                let mut c: Sensors = postcard::from_bytes(&postcard::to_stdvec(&s).unwrap()).unwrap();
+                c.attach_catalogue(catalogue());
+                copies.push(c);
+            }
+        }
+        for code in [0, 2, 4, 5] {
+            assert!(seen[code] > 0, "status {code} never seen: {seen:?}");
+        }
+    }
+
     /// The truth inputs the glue must refuse, with messages naming the input and limit.
     #[test]
     fn check_inputs_refuses_bad_truth() {
