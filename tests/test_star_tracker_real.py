@@ -640,6 +640,9 @@ def test_model_description_has_the_icd_additions():
     (dict(st_acquisition_time=-1.0), "st_acquisition_time", ["-1"]),
     (dict(st_earth_atmosphere=2e6), "st_earth_atmosphere", ["2000000"]),
     (dict(st_exposure=-0.1), "st_exposure", ["-0.1"]),
+    (dict(st_sun_exclusion=-0.1), "st_sun_exclusion", ["-0.1"]),
+    (dict(st_moon_exclusion=3.5), "st_moon_exclusion", ["3.5"]),
+    (dict(st_boresight_B=[float("nan"), 0.0, 1.0]), "st_boresight_B[1]", ["NaN"]),
 ])
 def test_refused_parameters_name_the_variable_and_the_value(settings, name, words):
     """Truth: ICD / README limits. Each bad value is refused (at fmi2SetReal when outside the
