@@ -20,7 +20,7 @@ use adcs_master::tools::BenchArgs;
 use adcs_master::Error;
 use adcs_plant::{Plant, PlantCommand, PlantOutputs, PlantParams};
 use adcs_plant_model::PlantFmu;
-use adcs_sensors::{Catalogue, Sensors, CATALOGUE_RESOURCE_NAME};
+use adcs_sensors::{Catalogue, Sensors, StarGeometry, CATALOGUE_RESOURCE_NAME};
 use adcs_sensors_model::{SensorParams, SensorsFmu};
 use clap::Parser;
 use cosim::fmi::Instance;
@@ -131,6 +131,17 @@ struct DirectSetup {
     catalogue: Arc<Catalogue>,
 }
 
+/// The star tracker's geometry inputs from the plant's outputs (the default SSD's connections).
+fn geometry(o: &PlantOutputs) -> StarGeometry {
+    StarGeometry {
+        r_n_m: o.r_n_m,
+        v_n_m_s: o.v_n_m_s,
+        omega_bn_b_rad_s: o.omega_bn_b_rad_s,
+        sun_n: o.sun_n,
+        moon_n: o.moon_n,
+    }
+}
+
 /// The same loop calling the crates. `tick_ns`, `stop_tick` as in the plan (equal steps).
 fn direct_loop(d: &DirectSetup, tick_ns: u64, stop_tick: u64) -> Result<(f64, FinalState), String> {
     let t0 = Instant::now();
@@ -141,7 +152,7 @@ fn direct_loop(d: &DirectSetup, tick_ns: u64, stop_tick: u64) -> Result<(f64, Fi
     let time = |m: u64| ((m as u128 * tick_ns as u128) as f64) / 1e9;
     let h = tick_ns as f64 / 1e9;
     let mut o = plant.outputs();
-    sensors.initial_sample_at(0.0, &o.a_bn, &o.b_b_t);
+    sensors.initial_sample_with(0.0, &o.a_bn, &o.b_b_t, &geometry(&o));
     let (mut mag_seq, mut st_seq) = (sensors.mag().seq, sensors.stars().seq);
     let out = gnc.initialize(0.0, &measurements(&sensors, &o, true, true));
     let mut cmd = PlantCommand { m_cmd_b_am2: out.m_cmd_b_am2, rw_torque_cmd_nm: out.rw_torque_cmd_nm };
@@ -149,7 +160,7 @@ fn direct_loop(d: &DirectSetup, tick_ns: u64, stop_tick: u64) -> Result<(f64, Fi
         let t = time(m - 1);
         plant.step(h, &cmd);
         o = plant.outputs();
-        sensors.advance(t, t + h, &o.a_bn, &o.b_b_t);
+        sensors.advance_with(t, t + h, &o.a_bn, &o.b_b_t, &geometry(&o));
         let (ms, ss) = (sensors.mag().seq, sensors.stars().seq);
         let meas = measurements(&sensors, &o, ms != mag_seq, ss != st_seq);
         mag_seq = ms;

@@ -86,9 +86,10 @@ mod tests {
         let names: Vec<&str> = d.components.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(names, ["plant", "sensors", "gnc"]);
         // plant.A_BN (9) + b_B (3) → sensors; 9 sensor reals + valid + st_n + 24 star reals
-        // (+ 2 sequence counters) → gnc; h_rw + r_N (4) → gnc; m_cmd + rw_torque_cmd (4) → plant
+        // (+ 2 sequence counters) → gnc; h_rw + r_N (4) → gnc; m_cmd + rw_torque_cmd (4) → plant;
+        // r_N, v_N, omega_BN_B, sun_N, moon_N (15) → sensors (issue 17)
         let n = d.connections.len();
-        assert!(n == 12 + 1 + 3 + 1 + 24 + 4 + 4 || n == 12 + 1 + 3 + 1 + 24 + 4 + 4 + 2, "{n}");
+        assert_eq!(n, 12 + 1 + 3 + 1 + 24 + 4 + 4 + 2 + 15, "{n}");
         assert!(d.connections.iter().all(|c| c.start_connector == c.end_connector), "connected by equal names");
     }
 }

@@ -19,6 +19,9 @@
 //!   reaches its momentum limit (within [`SATURATION_REL_TOL`]).
 //! - `mtq_saturated_fraction`: fraction of all samples in which at least one applied dipole
 //!   is at its limit (within [`SATURATION_REL_TOL`]).
+//! - `tracker_status_fraction`: the star tracker's availability (issue 17), the fraction of all
+//!   samples in each `st_status` code 0..6 ([`TRACKER_STATUS_NAMES`]), when the system has a
+//!   tracker component (`[metrics] tracker`, default `sensors`) with that output.
 //!
 //! Principal angle: θ of R = A₁A₂ᵀ from atan2(‖vee(R − Rᵀ)‖/2, (tr R − 1)/2), which keeps full
 //! relative precision near 0 (where arccos of the trace loses half the digits) and near π.
@@ -62,7 +65,13 @@ pub struct Sample {
     pub a_bn_est: Mat3,
     pub omega_bn_b_est_rad_s: [f64; 3],
     pub mode: i32,
+    /// Star tracker: `st_status`, when the system has a tracker with one.
+    pub tracker_status: Option<i32>,
 }
+
+/// The star tracker's `st_status` codes (ICD "Additions: the real star tracker"), by code.
+pub const TRACKER_STATUS_NAMES: [&str; 7] =
+    ["tracking", "Sun in the exclusion cone", "Earth", "Moon", "rate too high", "acquiring", "fewer than 2 stars"];
 
 /// The time series the figures and the plots are made of (one entry per [`Sample`]).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -80,6 +89,8 @@ pub struct Trajectory {
     pub h_rw_nms: Vec<f64>,
     pub m_applied_am2: [Vec<f64>; 3],
     pub rw_torque_applied_nm: Vec<f64>,
+    /// The star tracker's `st_status` (empty when the system has no tracker).
+    pub tracker_status: Vec<i32>,
 }
 
 fn norm3(v: &[f64; 3]) -> f64 {
@@ -110,6 +121,9 @@ impl Trajectory {
             self.m_applied_am2[i].push(s.m_applied_am2[i]);
         }
         self.rw_torque_applied_nm.push(s.rw_torque_applied_nm);
+        if let Some(st) = s.tracker_status {
+            self.tracker_status.push(st);
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -168,6 +182,10 @@ pub struct Figures {
     /// 5° until the end of the run: where the acquisition slew ends. A window that starts
     /// before it includes the slew (the settling time is too short for the run).
     pub ape_settled_time_s: Option<f64>,
+    /// Fraction of all samples in each star tracker status 0..6 ([`TRACKER_STATUS_NAMES`]);
+    /// `None` without a tracker. A code outside 0..6 is counted nowhere (the fractions then
+    /// sum to less than 1).
+    pub tracker_status_fraction: Option<[f64; 7]>,
 }
 
 /// APE limit of the seed requirement [deg] (also the threshold of `ape_settled_time_s`).
@@ -250,7 +268,22 @@ pub fn compute(tr: &Trajectory, s: &MetricSettings) -> Figures {
         window_samples: window.len(),
         window_pointing_fraction: (!window.is_empty()).then(|| pointing as f64 / window.len() as f64),
         window_note,
+        tracker_status_fraction: tracker_status_fraction(&tr.tracker_status),
     }
+}
+
+/// Fraction of `status` samples in each code 0..6 (`None` when empty).
+pub fn tracker_status_fraction(status: &[i32]) -> Option<[f64; 7]> {
+    if status.is_empty() {
+        return None;
+    }
+    let mut count = [0usize; 7];
+    for &s in status {
+        if let Some(c) = usize::try_from(s).ok().and_then(|k| count.get_mut(k)) {
+            *c += 1;
+        }
+    }
+    Some(count.map(|c| c as f64 / status.len() as f64))
 }
 
 /// Orbital period of a two-body orbit of semi-major axis `a_m` [s].
@@ -361,6 +394,7 @@ mod tests {
                 a_bn_est: est,
                 omega_bn_b_est_rad_s: [w + 3e-6, 4e-6, 0.0],
                 mode: if t >= 500.0 { 2 } else { 1 },
+                tracker_status: None,
             };
             tr.push(&s, &IDENTITY);
         }
@@ -412,6 +446,16 @@ mod tests {
         assert_eq!(pass(&goals(&f, &settings())), pass(&goals(&f0, &settings())));
     }
 
+    /// Truth: counting by hand: 10 samples with codes 0 (5), 2 (3), 5 (1) and 9 (outside the
+    /// ICD's codes, counted nowhere) give 0.5, 0.3, 0.1; no tracker gives `None`.
+    #[test]
+    fn tracker_status_fractions_count_each_code() {
+        let f = tracker_status_fraction(&[0, 0, 2, 2, 0, 5, 2, 0, 0, 9]).unwrap();
+        assert_eq!(f, [0.5, 0.0, 0.3, 0.0, 0.0, 0.1, 0.0]);
+        assert_eq!(tracker_status_fraction(&[]), None);
+        assert_eq!(compute(&synthetic(600), &settings()).tracker_status_fraction, None);
+    }
+
     /// Truth: a run without handover fails the pointing requirements with a note, and keeps
     /// the detumbling figure; a run ending before handover + settling says so.
     #[test]
@@ -450,6 +494,7 @@ mod tests {
                 a_bn_est: IDENTITY,
                 omega_bn_b_est_rad_s: [f64::NAN, 0.0, 0.0],
                 mode: 2,
+                tracker_status: None,
             };
             tr.push(&s, &IDENTITY);
         }

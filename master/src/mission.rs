@@ -33,6 +33,8 @@ pub struct MetricVariables {
     pub rate_estimate: String,
     pub mode: String,
     pub target: String,
+    /// Star tracker (the `tracker` component, optional): its status (Integer, ICD codes 0..6).
+    pub tracker_status: String,
     /// Parameters read after initialisation for the limits (the MISSION.md values where a
     /// unit has none): truth `orbit_a`, `mtq_max`, `rw_h_max`, `rw_inertia`, `rw_speed_max`;
     /// GNC `handover_rate`.
@@ -56,6 +58,7 @@ impl Default for MetricVariables {
             rate_estimate: "omega_BN_B_est".into(),
             mode: "mode".into(),
             target: "A_BN_target".into(),
+            tracker_status: "st_status".into(),
             orbit_a: "orbit_a".into(),
             mtq_max: "mtq_max".into(),
             rw_h_max: "rw_h_max".into(),
@@ -77,6 +80,9 @@ pub struct MetricsConfig {
     pub truth: String,
     /// The component that gives the estimate and the mode.
     pub gnc: String,
+    /// The star tracker's component, for its availability (optional: a system without it, or
+    /// without its status output, has no availability figures).
+    pub tracker: String,
     /// Time after the handover before the pointing figures are evaluated [s].
     pub settling_time_s: f64,
     /// Sampling interval of the figures; default: every common communication point of the
@@ -98,6 +104,7 @@ impl Default for MetricsConfig {
             enabled: true,
             truth: "plant".into(),
             gnc: "gnc".into(),
+            tracker: "sensors".into(),
             settling_time_s: 6500.0,
             sample_interval_s: None,
             detumble_rate_rad_s: 0.05,
@@ -137,6 +144,8 @@ pub struct MetricsPlan {
     /// The GNC's target DCM, when it has one (else the target is the identity).
     pub gnc_target: Option<Vec<u32>>,
     pub gnc_handover_rate: Option<u32>,
+    /// The tracker's component and the value reference of its status, when it has one.
+    pub tracker_status: Option<(usize, u32)>,
 }
 
 /// A system plan with the mission's view of it: what [`run`] executes.
@@ -220,6 +229,9 @@ fn metrics_plan(plan: &SystemPlan, m: &MetricsConfig) -> Result<Result<MetricsPl
     };
     let opt = |k: usize, n: &str| fmu(k).variable(n).filter(|v| v.ty == ScalarType::Real).map(|v| v.vr);
     let gnc_target = mat3_names(&v.target).iter().map(|n| opt(gnc, n)).collect::<Option<Vec<u32>>>();
+    let tracker_status = comp(&m.tracker).and_then(|k| {
+        fmu(k).variable(&v.tracker_status).filter(|x| x.ty == ScalarType::Integer).map(|x| (k, x.vr))
+    });
     Ok(Ok(MetricsPlan {
         truth,
         gnc,
@@ -234,6 +246,7 @@ fn metrics_plan(plan: &SystemPlan, m: &MetricsConfig) -> Result<Result<MetricsPl
         truth_rw_speed_max: opt(truth, &v.rw_speed_max),
         gnc_target,
         gnc_handover_rate: opt(gnc, &v.handover_rate),
+        tracker_status,
     }))
 }
 
@@ -295,6 +308,14 @@ impl Probe for Sampler<'_> {
         units[p.gnc].get_real(&p.gnc_reals, &mut self.gnc).map_err(|e| (p.gnc, e))?;
         let mut mode = [0];
         units[p.gnc].get_integer(&[p.gnc_mode], &mut mode).map_err(|e| (p.gnc, e))?;
+        let tracker_status = match p.tracker_status {
+            Some((k, vr)) => {
+                let mut st = [0];
+                units[k].get_integer(&[vr], &mut st).map_err(|e| (k, e))?;
+                Some(st[0])
+            }
+            None => None,
+        };
         let x = &self.truth;
         let g = &self.gnc;
         let s = Sample {
@@ -307,6 +328,7 @@ impl Probe for Sampler<'_> {
             a_bn_est: g[0..9].try_into().expect("9"),
             omega_bn_b_est_rad_s: [g[9], g[10], g[11]],
             mode: mode[0],
+            tracker_status,
         };
         self.trajectory.push(&s, &self.target);
         Ok(())

@@ -290,13 +290,17 @@ pub fn mission_plots(dir: &Path, r: &RunReport) -> Result<Vec<PathBuf>, String> 
     }
     let window: Vec<(f64, String, RGBColor)> =
         f.window_start_s.map(at).map(|w| (w, format!("evaluation from {w:.0} s"), GREY)).into_iter().collect();
-    Ok(vec![
+    let mut plots = vec![
         svg(&dir.join("omega_norm.svg"), (1000, 560), 1, 1, &[omega_panel(tr, s, tx, &marks)])?,
         svg(&dir.join("pointing_errors.svg"), (1200, 800), 2, 2, &pointing_panels(tr, s, tx, &window))?,
         svg(&dir.join("magnetorquers.svg"), (1000, 500), 1, 1, &[magnetorquer_panel(tr, s, tx)])?,
         svg(&dir.join("wheel.svg"), (1000, 700), 2, 1, &wheel_panels(tr, s, tx))?,
         svg(&dir.join("mode.svg"), (1000, 300), 1, 1, &[mode_panel(tr, tx, marks)])?,
-    ])
+    ];
+    if tr.tracker_status.len() == tr.len() {
+        plots.push(svg(&dir.join("star_tracker.svg"), (1000, 360), 1, 1, &[tracker_panel(tr, tx)])?);
+    }
+    Ok(plots)
 }
 
 /// ‖ω‖ with both thresholds, log scale.
@@ -372,22 +376,34 @@ fn wheel_panels(tr: &Trajectory, s: &MetricSettings, tx: Axis) -> [Panel; 2] {
     [ph, pt]
 }
 
-/// The GNC's mode timeline, as steps.
-fn mode_panel(tr: &Trajectory, tx: Axis, marks: Vec<(f64, String, RGBColor)>) -> Panel {
-    let t = &tr.t_s;
-    let mut steps = Vec::new();
-    for (k, (&tk, &mode)) in t.iter().zip(&tr.mode).enumerate() {
-        let changed = k > 0 && mode != tr.mode[k - 1];
+/// An integer timeline as steps: the points where it changes (and both ends).
+fn steps(t: &[f64], v: &[i32]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for (k, (&tk, &x)) in t.iter().zip(v).enumerate() {
+        let changed = k > 0 && x != v[k - 1];
         if changed {
-            steps.push((tk, tr.mode[k - 1] as f64));
+            out.push((tk, v[k - 1] as f64));
         }
-        if k == 0 || k + 1 == tr.len() || changed {
-            steps.push((tk, mode as f64));
+        if k == 0 || k + 1 == v.len() || changed {
+            out.push((tk, x as f64));
         }
     }
+    out
+}
+
+/// The GNC's mode timeline, as steps.
+fn mode_panel(tr: &Trajectory, tx: Axis, marks: Vec<(f64, String, RGBColor)>) -> Panel {
     let mut p = Panel::new("GNC mode (1 DETUMBLE, 2 POINTING)", "t [s]", "mode", tx, Axis::lin(0.5, 2.5));
-    p.series.push(Series { label: String::new(), points: steps, color: COLORS[4] });
+    p.series.push(Series { label: String::new(), points: steps(&tr.t_s, &tr.mode), color: COLORS[4] });
     p.vlines = marks;
+    p
+}
+
+/// The star tracker's status timeline (issue 17), as steps.
+fn tracker_panel(tr: &Trajectory, tx: Axis) -> Panel {
+    let title = "star tracker st_status (0 tracking, 1 Sun, 2 Earth, 3 Moon, 4 rate, 5 acquiring, 6 < 2 stars)";
+    let mut p = Panel::new(title, "t [s]", "st_status", tx, Axis::lin(-0.5, 6.5));
+    p.series.push(Series { label: String::new(), points: steps(&tr.t_s, &tr.tracker_status), color: COLORS[1] });
     p
 }
 

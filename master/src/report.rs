@@ -81,6 +81,15 @@ pub fn metrics_json(mission: &MissionPlan, r: &RunReport) -> Value {
             "handover_rate_rad_s": s.map(|s| s.handover_rate_rad_s),
         },
         "samples": r.trajectory.len(),
+        // the star tracker's availability: the share of the samples in each st_status (issue 17)
+        "tracker_status_fraction": f.and_then(|f| f.tracker_status_fraction).map(|fr| {
+            crate::metrics::TRACKER_STATUS_NAMES
+                .iter()
+                .zip(fr)
+                .enumerate()
+                .map(|(code, (name, x))| json!({"st_status": code, "meaning": name, "fraction": x}))
+                .collect::<Vec<_>>()
+        }),
         "metrics_available": r.figures.is_some(),
         "metrics_note": r.metrics_note,
         "requirements_pass": r.requirements_pass(),
@@ -129,6 +138,7 @@ pub fn report_md(mission: &MissionPlan, r: &RunReport, plots: &[PathBuf]) -> Str
             let _ = writeln!(o, "\n## Goals on the default scenario (MISSION.md)\n");
             table(&mut o, &r.goals, Some(s), ["goal", "limit", "reached", "result"]);
             further_figures(&mut o, r, f, s);
+            tracker_availability(&mut o, f);
             definitions(&mut o, r);
         }
         _ => {
@@ -286,6 +296,22 @@ fn further_figures(o: &mut String, r: &RunReport, f: &Figures, s: &MetricSetting
         num(s.mtq_max_am2),
         f.mtq_saturated_fraction.map_or("—".into(), |x| format!("{}%", num(100.0 * x)))
     );
+}
+
+/// The star tracker's availability: the share of the run's samples in each `st_status`.
+fn tracker_availability(o: &mut String, f: &Figures) {
+    let Some(frac) = f.tracker_status_fraction else { return };
+    let _ = writeln!(o, "\n## Star tracker availability\n");
+    let _ = writeln!(
+        o,
+        "Share of the samples of the whole run in each `st_status` of the tracker (plot `star_tracker.svg`); \
+         the head outputs stars only while tracking (0).\n"
+    );
+    let _ = writeln!(o, "| st_status | meaning | share of the run |");
+    let _ = writeln!(o, "| --- | --- | --- |");
+    for (code, (name, x)) in crate::metrics::TRACKER_STATUS_NAMES.iter().zip(frac).enumerate() {
+        let _ = writeln!(o, "| {code} | {name} | {}% |", num(100.0 * x));
+    }
 }
 
 /// How the figures are defined.

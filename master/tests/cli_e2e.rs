@@ -67,7 +67,7 @@ fn short_default_mission() {
         );
     }
     assert_eq!(h[0], "time");
-    assert_eq!(h.len(), 1 + 3 + 9 + 1 + 3 + 1 + 3 + 1 + 1 + 3 + 1 + 9 + 3);
+    assert_eq!(h.len(), 1 + 3 + 9 + 1 + 3 + 1 + 3 + 1 + 1 + 1 + 3 + 1 + 9 + 3);
     assert_eq!(rows.len(), 1701, "one row per second, 0 to 1700 s");
     let w = h.iter().position(|c| c == "plant.omega_BN_B[1]").unwrap();
     let w0 = norm(&rows[0], w);

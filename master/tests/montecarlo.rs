@@ -87,12 +87,16 @@ fn one_process_equals_three_shards_merged() {
     assert_eq!(ape["over"], "samples");
     assert_eq!(ape["count"].as_u64().unwrap(), window, "every window sample of every run is pooled");
     // the pooled 3σ lies between the runs' own 3σ values, and the worst run has the largest
-    let own: Vec<f64> = recs.iter().map(|r| r["figures"]["ape_p9973_deg"].as_f64().unwrap()).collect();
+    // (a run without a window sample has no value of its own: the real tracker's outages can
+    // keep a short run from its handover)
+    let own: Vec<Option<f64>> = recs.iter().map(|r| r["figures"]["ape_p9973_deg"].as_f64()).collect();
     let p = ape["p9973"].as_f64().unwrap();
-    let (lo, hi) = own.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    let (lo, hi) = own.iter().flatten().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
     assert!(lo <= p && p <= hi * (1.0 + 1e-12), "{lo} ≤ {p} ≤ {hi}");
     let worst = ape["worst_run"].as_u64().unwrap() as usize;
-    assert_eq!(own[worst], hi);
+    // the worst run is one without a value when there is one (it failed its window), else the largest
+    let want = if own.contains(&None) { None } else { Some(hi) };
+    assert_eq!(own[worst], want);
     // the pass rate is what the rows say
     let det = s["requirements"].as_array().unwrap().iter().find(|c| c["figure"] == "detumble_time_s").unwrap();
     let (h, rows) = csv_rows(&one.join("campaign.csv"));

@@ -37,7 +37,7 @@ fn the_default_system_checks_against_the_model_descriptions() {
     let o = run(&["check", "--fmu-dir", d.path().to_str().unwrap()]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{out}\n{err}");
-    assert!(out.contains("51 connections") && out.contains("mission figures: on"), "{out}");
+    assert!(out.contains("66 connections") && out.contains("mission figures: on"), "{out}");
 }
 
 /// `adcs check my_system.ssd`, a bare file name in the current folder, resolves its sources
@@ -51,7 +51,7 @@ fn a_bare_ssd_file_name_in_the_current_folder() {
     let o = adcs().current_dir(d.path()).args(["check", "my_system.ssd"]).output().unwrap();
     let (out, err) = text(&o);
     assert!(o.status.success(), "{out}\n{err}");
-    assert!(out.contains("51 connections") && out.contains("system "), "{out}");
+    assert!(out.contains("66 connections") && out.contains("system "), "{out}");
 }
 
 #[test]

@@ -298,6 +298,7 @@ mod tests {
             window_pointing_fraction: None,
             window_note: None,
             ape_settled_time_s: None,
+            tracker_status_fraction: None,
         };
         let s = metrics::MetricSettings {
             settling_time_s: 1.0,
