@@ -240,8 +240,8 @@ CASES = {
     "adcs_sensors": dict(
         params={"seed": 7, "st_misalignment": [1e-4, -2e-4, 5e-5]},
         n=300,
-        outputs=["mag_b[1]", "mag_b[2]", "mag_b[3]", "mag_valid", "mag_seq", "st_n", "st_s[1,1]", "st_s[1,2]",
-                 "st_id[1]", "st_seq"],
+        outputs=["mag_b[1]", "mag_b[2]", "mag_valid", "mag_seq", "st_n", "st_s[1,1]", "st_id[1]", "st_seq",
+                 "st_status", "st_q[4]"],  # at most 10 (the cross-check rules)
     ),
     "adcs_gnc": dict(
         params={"bdot_tau": 1.0, "handover_dwell": 20.0},
@@ -276,16 +276,26 @@ def make_inputs(unit):
         assert names == ["m_cmd[1]", "m_cmd[2]", "m_cmd[3]", "rw_torque_cmd"], names
         return Signals(unit, t, names, v)
     if unit == "adcs_sensors":
-        # a body turning at 0.05 rad/s about a fixed axis, from a start attitude; the field a
-        # 30 uT vector turning slowly in N.
+        # a body turning at 0.01 rad/s (0.57 deg/s: the real head tracks, with smear) about a
+        # fixed axis k, from a start attitude: A(t) = exp(w t [k x]) A0, so omega_BN_B = -w k;
+        # the field a 30 uT vector turning slowly in N; a circular orbit of 6878 km at 40 deg;
+        # the Sun and the Moon fixed directions.
         a0 = rot([0.3, -0.5, 0.8], 1.1)
+        k_axis = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
+        w_rad_s, a_m, inc = 0.01, 6878e3, np.radians(40.0)
+        n_orb = np.sqrt(3.986004418e14 / a_m**3)
+        sun = np.array([0.2, -0.9, -0.39]) / np.linalg.norm([0.2, -0.9, -0.39])
+        moon = np.array([-0.6, 0.3, 0.74]) / np.linalg.norm([-0.6, 0.3, 0.74])
         rows = []
         for tk in t:
-            a = rot([1.0, 2.0, -0.5], 0.05 * tk) @ a0
+            a = rot(k_axis, w_rad_s * tk) @ a0
             b_n = 3e-5 * np.array([np.cos(1e-3 * tk), 0.3 * np.sin(1e-3 * tk), -0.8])
-            rows.append(np.concatenate([a.ravel(), a @ b_n]))
-        assert names[:9] == [f"A_BN[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)] and names[9:] == [
-            "b_B[1]", "b_B[2]", "b_B[3]"], names
+            u = n_orb * tk
+            r = a_m * np.array([np.cos(u), np.sin(u) * np.cos(inc), np.sin(u) * np.sin(inc)])
+            v = a_m * n_orb * np.array([-np.sin(u), np.cos(u) * np.cos(inc), np.cos(u) * np.sin(inc)])
+            rows.append(np.concatenate([a.ravel(), a @ b_n, r, v, -w_rad_s * k_axis, sun, moon]))
+        assert names == [f"A_BN[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)] + [
+            f"{b}[{i}]" for b in ("b_B", "r_N", "v_N", "omega_BN_B", "sun_N", "moon_N") for i in (1, 2, 3)], names
         return Signals(unit, t, names, np.array(rows))
     if unit == "adcs_gnc":
         return gnc_inputs_from_plant_and_sensors(t, names)
@@ -384,8 +394,10 @@ def make_crosscheck(unit, out_dir=None):
 INPUT_NOTES = {
     "adcs_plant": "m_cmd[1..3] = 40 A m^2 sines (periods 7, 11, 13 s; beyond the +-30 A m^2 "
                   "saturation) and rw_torque_cmd = 35 mN m sine (period 17 s; beyond the 26.5 mN m clamp)",
-    "adcs_sensors": "A_BN(t): a body turning at 0.05 rad/s about a fixed axis from a fixed start "
-                    "attitude; b_B(t) = A_BN(t) b_N(t) with a 30 uT field turning slowly in N",
+    "adcs_sensors": "A_BN(t): a body turning at 0.01 rad/s about a fixed axis from a fixed start "
+                    "attitude, omega_BN_B its rate; b_B(t) = A_BN(t) b_N(t) with a 30 uT field turning slowly "
+                    "in N; r_N, v_N a circular orbit of 6878 km at 40 deg; sun_N, moon_N fixed directions; "
+                    "the real star tracker (st_ideal = false, the default)",
     "adcs_gnc": "the measurements of the default plant (tip-off tumbling at 0.08 rad/s per axis, "
                 "no command) by the default sensors (seed 1), run plant -> sensors with fmpy: "
                 "mag_*, st_* from the sensors, h_rw and r_N from the plant",

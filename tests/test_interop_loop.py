@@ -81,6 +81,36 @@ def runs():
     return r, master
 
 
+IDEAL_TRACKER_STOP_S = 1000.0  # the tumble of the first 1000 s: |w| >= 0.02 rad/s throughout
+
+
+@pytest.fixture(scope="module")
+def ideal_tracker_runs():
+    """The default SSD with the sensors' st_ideal = true (a ParameterBinding added; the real head
+    has no stars above 2 deg/s, so the tumble's estimate needs the seed's tracker), the first
+    IDEAL_TRACKER_STOP_S s in libcosim and in the fmpy Gauss-Seidel loop (the master's coupling):
+    {name: (t, records)}."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    text = SSD.read_text()
+    head, sep, tail = text.partition('<ssd:Component name="sensors"')
+    connectors_end = "</ssd:Connectors>\n"
+    i = tail.index(connectors_end) + len(connectors_end)
+    binding = (
+        '        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n'
+        '              <ssv:ParameterSet version="1.0" name="ideal_tracker">\n                <ssv:Parameters>\n'
+        '                  <ssv:Parameter name="st_ideal"><ssv:Boolean value="true"/></ssv:Parameter>\n'
+        '                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n'
+        '          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n'
+    )
+    # OUT is ROOT/out/interop: the SSD's sources ../../target/fmu/ resolve there as from master/systems
+    path = OUT / "adcs_ideal_tracker.ssd"
+    path.write_text(head + sep + tail[:i] + binding + tail[i:])
+    t, rec = loop_libcosim(path, IDEAL_TRACKER_STOP_S)
+    out = {"libcosim": (t, rec)}
+    out["fmpy Gauss-Seidel"] = loop_fmpy(Ssd(path), IDEAL_TRACKER_STOP_S, "gauss-seidel")
+    return out
+
+
 @pytest.fixture(scope="module")
 def figs(runs):
     r, (wall, metrics, _) = runs
@@ -200,7 +230,7 @@ def test_libcosim_mission_figures_agree_with_our_master(runs, figs):
         assert all(ok for *_, ok in rows), rows
 
 
-def test_libcosim_determination_error_is_the_coupling_delay(runs):
+def test_libcosim_determination_error_is_the_coupling_delay(ideal_tracker_runs):
     """In libcosim the GNC's estimate at t comes from measurements of the truth at t - 2h
     (plant -> sensors and sensors -> GNC each one step late), so its AD error is
     deg(2 h |w(t)|) while the body turns fast: during detumbling (|w| >= 0.02 rad/s, after the
@@ -208,9 +238,10 @@ def test_libcosim_determination_error_is_the_coupling_delay(runs):
     two steps earlier the estimate is as good as in our master (99.73 % below 0.05 deg), whose
     own AD error there is below 0.02 deg (0.014 deg: while tumbling the MEKF allows for an
     inertia known to 5 %, mekf_inertia_sigma, which costs accuracy when it is exact; 0.004 deg
-    without that allowance)."""
-    r, _ = runs
-    t, rec, _ = r["libcosim"]
+    without that allowance). With the seed's ideal tracker (st_ideal, ideal_tracker_runs): the
+    real head gives no stars while the body turns faster than 2 deg/s (issue 17)."""
+    r = ideal_tracker_runs
+    t, rec = r["libcosim"]
     a = mat_series(rec, "plant.A_BN")
     e = mat_series(rec, "gnc.A_BN_est")
     w = np.linalg.norm(vec_series(rec, "plant.omega_BN_B"), axis=1)
@@ -220,7 +251,7 @@ def test_libcosim_determination_error_is_the_coupling_delay(runs):
     assert abs(np.median(ratio) - 1.0) < 0.02, np.median(ratio)
     lagged = angle_series(e[2:], a[:-2])[sel[2:]]
     assert np.percentile(lagged, 99.73) < 0.05, np.percentile(lagged, 99.73)
-    tg, rg, _ = r["fmpy Gauss-Seidel"]
+    tg, rg = r["fmpy Gauss-Seidel"]
     ad_master = angle_series(mat_series(rg, "gnc.A_BN_est"), mat_series(rg, "plant.A_BN"))[sel]
     assert np.percentile(ad_master, 99.73) < 0.02, np.percentile(ad_master, 99.73)
 
