@@ -229,9 +229,8 @@ fn metrics_plan(plan: &SystemPlan, m: &MetricsConfig) -> Result<Result<MetricsPl
     };
     let opt = |k: usize, n: &str| fmu(k).variable(n).filter(|v| v.ty == ScalarType::Real).map(|v| v.vr);
     let gnc_target = mat3_names(&v.target).iter().map(|n| opt(gnc, n)).collect::<Option<Vec<u32>>>();
-    let tracker_status = comp(&m.tracker).and_then(|k| {
-        fmu(k).variable(&v.tracker_status).filter(|x| x.ty == ScalarType::Integer).map(|x| (k, x.vr))
-    });
+    let tracker_status = comp(&m.tracker)
+        .and_then(|k| fmu(k).variable(&v.tracker_status).filter(|x| x.ty == ScalarType::Integer).map(|x| (k, x.vr)));
     Ok(Ok(MetricsPlan {
         truth,
         gnc,
