@@ -542,19 +542,42 @@ def test_invalid_quaternion_is_the_identity():
         u.free()
 
 
-GOLDEN_IDEAL_DIGEST = "6464cb3c8c2eb54942349bf7943816c96bbafbd82e952b5e3945edcd729cf4a6"
+GOLDEN_IDEAL_DIGEST = "7f3de99f50d4868413876e9068d899ee2aa402ec0045469762bf2bbc968dd720"
 
 
-def test_ideal_tracker_is_bit_for_bit_the_seeds():
-    """Truth: the FMU built from main before issue 17 (commit 04182e6). The same run there and
-    here with st_ideal = true (seed 7; 3000 steps of 0.1 s along 0.3 deg/step slews from six
-    Haar attitudes): the SHA-256 of every st_s, st_v, st_vmag, mag_b (bits) and st_id, st_n,
-    st_seq, mag_seq after each step equals the digest recorded from that FMU. The ideal head's
-    st_status is 0 with a star and 6 without, st_n = 0 with 6."""
-    u = Unit(UNIT)
+def _matmul3(a, b):
+    """3x3 product in Python floats (no BLAS: the same bits on any CPU)."""
+    return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+
+def _dcm_of_quaternion(q):
+    """A(q) of a unit quaternion, scalar last (M&C eq. 2.125), in Python floats."""
+    x, y, z, w = q
+    return [
+        [w * w + x * x - y * y - z * z, 2 * (x * y + w * z), 2 * (x * z - w * y)],
+        [2 * (x * y - w * z), w * w - x * x + y * y - z * z, 2 * (y * z + w * x)],
+        [2 * (x * z + w * y), 2 * (y * z - w * x), w * w - x * x - y * y + z * z],
+    ]
+
+
+def ideal_tracker_digest(unit, set_ideal=True):
+    """SHA-256 of the sensors' outputs along 3000 steps of 0.1 s: six random attitudes (Python's
+    Mersenne Twister, seed 3: the same on any platform), each followed by 500 steps of a 0.3 deg
+    turn about a fixed axis, computed in Python floats (no BLAS, whose kernels differ in the
+    last bit between CPUs). `set_ideal` False for a build before issue 17 (no st_ideal)."""
+    import math
+    import random
+
+    gen = random.Random(3)
+    half = math.radians(0.3) / 2
+    ax = [0.6, -0.5, 0.62]
+    n_ax = math.sqrt(sum(x * x for x in ax))
+    step = _dcm_of_quaternion([math.sin(half) * x / n_ax for x in ax] + [math.cos(half)])
+    u = Unit(unit)
     try:
         u.slave.setupExperiment(startTime=0.0)
-        u.set("st_ideal", True)
+        if set_ideal:
+            u.set("st_ideal", True)
         u.set("seed", 7)
         u.slave.enterInitializationMode()
         u.slave.exitInitializationMode()
@@ -564,25 +587,37 @@ def test_ideal_tracker_is_bit_for_bit_the_seeds():
         vr_i = [u.vr[n] for n in names_i]
         vr_a = [u.vr[f"A_BN[{i},{j}]"] for i in range(1, 4) for j in range(1, 4)]
         h = hashlib.sha256()
-        rng = np.random.default_rng(3)
-        axis = np.array([0.6, -0.5, 0.62])
-        axis /= np.linalg.norm(axis)
+        statuses = []
         t = 0.0
         for k in range(3000):
             if k % 500 == 0:
-                a = Rotation.random(random_state=int(rng.integers(1 << 30))).as_matrix()
-            a = Rotation.from_rotvec(axis * np.radians(0.3)).as_matrix() @ a
-            u.slave.setReal(vr_a, list(a.ravel()))
+                q = [gen.gauss(0.0, 1.0) for _ in range(4)]
+                nq = math.sqrt(sum(x * x for x in q))
+                a = _dcm_of_quaternion([x / nq for x in q])
+            a = _matmul3(step, a)
+            u.slave.setReal(vr_a, [x for row in a for x in row])
             u.slave.doStep(currentCommunicationPoint=t, communicationStepSize=0.1)
             t += 0.1
             h.update(np.array(u.slave.getReal(vr_r)).tobytes())
             h.update(np.array(u.slave.getInteger(vr_i), dtype=np.int64).tobytes())
-            n, status = int(u.get("st_n")), int(u.get("st_status"))
-            assert status == (0 if n >= 1 else 6)
+            if set_ideal:
+                statuses.append((int(u.get("st_n")), int(u.get("st_status"))))
+        return h.hexdigest(), (len(names_r), len(names_i)), statuses
     finally:
         u.free()
-    assert (len(names_r), len(names_i)) == (31, 7)
-    assert h.hexdigest() == GOLDEN_IDEAL_DIGEST
+
+
+def test_ideal_tracker_is_bit_for_bit_the_seeds():
+    """Truth: the FMU built from main before issue 17 (commit 04182e6): the same run there
+    (`ideal_tracker_digest(.., set_ideal=False)` with ADCS_FMU_DIR at that build) and here with
+    st_ideal = true (seed 7; 3000 steps of 0.1 s along 0.3 deg/step slews from six random
+    attitudes): the SHA-256 of every st_s, st_v, st_vmag, mag_b (bits) and st_id, st_n, st_seq,
+    mag_seq after each step equals the digest recorded from that FMU. The ideal head's
+    st_status is 0 with a star and 6 without."""
+    digest, counts, statuses = ideal_tracker_digest(UNIT)
+    assert counts == (31, 7)
+    assert all(status == (0 if n >= 1 else 6) for n, status in statuses)
+    assert digest == GOLDEN_IDEAL_DIGEST
 
 
 # ------------------------------------------------------------------ the interface, through fmpy
