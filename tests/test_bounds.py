@@ -92,6 +92,32 @@ def test_plant_step_work_is_capped():
         u.free()
 
 
+def test_gnc_step_work_is_capped():
+    """Found by the C-API fuzz harness (ADCS_FUZZ_EXTREME): once its MEKF ran, one fmi2DoStep of
+    1e300 s hung the GNC (ceil(h / 0.1 s) propagation sub-steps). A step is now capped at 1e6
+    sub-steps (h <= 1e5 s): 1e300 s and 2e5 s are refused with fmi2Error and a message naming
+    communicationStepSize and the limit; 1e4 s (1e5 sub-steps) is accepted."""
+    stars = np.array([[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0], [0.6, 0.8, 0]])
+    inputs = dict(st_n=4, st_s=stars, st_v=stars, st_seq=1, mag_b=[2e-5, -1e-5, 3e-5], mag_valid=True, mag_seq=1)
+    for h in (1e300, 2e5):
+        u = Unit("adcs_gnc").init(**inputs)
+        try:
+            assert u.get("mekf_initialised") == 1.0
+            with pytest.raises(FMICallException) as exc:
+                u.step(h)
+            assert exc.value.status == FMI2_ERROR
+            assert any("communicationStepSize" in m and "at most 1e6" in m for s, _, m in u.messages if s == FMI2_ERROR), \
+                u.log_text()
+        finally:
+            u.free()
+    u = Unit("adcs_gnc").init(**inputs)
+    try:
+        u.step(1e4)
+        assert np.all(np.isfinite(u.get("A_BN_est")))
+    finally:
+        u.free()
+
+
 def test_plant_largest_dispersed_values_are_accepted():
     """The default campaign (master/systems/campaign.toml) draws tip-off rates up to
     0.13856 rad/s in any direction, principal moments within ±10 %, m_res_B in

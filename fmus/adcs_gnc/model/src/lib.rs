@@ -253,6 +253,11 @@ fn forward_events(gnc: &mut Gnc, log: &mut Log) {
     }
 }
 
+/// A step whose MEKF propagation would take more sub-steps than this (1e5 s of 0.1 s sub-steps,
+/// about a second of work) is refused rather than computed for hours: found by the C-API fuzz
+/// harness with ADCS_FUZZ_EXTREME (a step of 1e300 s hung the unit once its MEKF was running).
+const MAX_MEKF_SUBSTEPS_PER_STEP: f64 = 1e6;
+
 impl Model for GncFmu {
     type Vars = Vars;
 
@@ -283,6 +288,16 @@ impl Model for GncFmu {
     }
 
     fn do_step(&mut self, v: &Vars, values: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), String> {
+        let substeps = h / adcs_gnc::mekf::MAX_SUBSTEP_S;
+        if substeps > MAX_MEKF_SUBSTEPS_PER_STEP {
+            return Err(format!(
+                "communicationStepSize = {h} s refused: the MEKF propagates in sub-steps of at most {} s, so this step \
+                 would take {substeps:.3e} of them; at most {MAX_MEKF_SUBSTEPS_PER_STEP:e} a step (h <= {:e} s; use \
+                 smaller steps)",
+                adcs_gnc::mekf::MAX_SUBSTEP_S,
+                MAX_MEKF_SUBSTEPS_PER_STEP * adcs_gnc::mekf::MAX_SUBSTEP_S
+            ));
+        }
         let (mag_new, st_new) = self.tracker.update(values, v);
         let meas = measurements(v, values, mag_new, st_new);
         let gnc = self.gnc.as_mut().ok_or("the GNC is not initialised")?;
