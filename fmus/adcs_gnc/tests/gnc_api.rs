@@ -49,23 +49,33 @@ fn initialize_takes_the_q_method() {
     assert!(ev.iter().any(|e| e.contains("MEKF initialised")), "{ev:?}");
 }
 
+/// The measurements at `t` of the test tumble: the body turned from the identity by the rotation
+/// vector (0.01, −0.02, 0.015) rad/s · t.
+fn tumble_meas(t: f64) -> Measurements {
+    meas(&dcm_from_rotation_vector(&(Vector3::new(0.01, -0.02, 0.015) * t)), t)
+}
+
+/// Initialises `g` at the identity and flies `steps` steps of 0.1 s of the test tumble; the time
+/// reached.
+fn initialize_and_tumble(g: &mut Gnc, steps: usize) -> f64 {
+    g.initialize(0.0, &meas(&Matrix3::identity(), 0.0));
+    let mut t = 0.0;
+    for _ in 0..steps {
+        g.step(t, 0.1, &tumble_meas(t + 0.1));
+        t += 0.1;
+    }
+    t
+}
+
 /// Truth: a serialised state continues bit for bit like the original (postcard round trip).
 #[test]
 fn serde_round_trip_is_bit_identical() {
     let mut g = Gnc::new(GncParams::default()).unwrap();
-    let w = Vector3::new(0.01, -0.02, 0.015);
-    let mut t = 0.0;
-    g.initialize(0.0, &meas(&Matrix3::identity(), 0.0));
-    for _ in 0..50 {
-        let a = dcm_from_rotation_vector(&(w * (t + 0.1)));
-        g.step(t, 0.1, &meas(&a, t + 0.1));
-        t += 0.1;
-    }
+    let mut t = initialize_and_tumble(&mut g, 50);
     let bytes = postcard::to_stdvec(&g).unwrap();
     let mut g2: Gnc = postcard::from_bytes(&bytes).unwrap();
     for _ in 0..50 {
-        let a = dcm_from_rotation_vector(&(w * (t + 0.1)));
-        let m = meas(&a, t + 0.1);
+        let m = tumble_meas(t + 0.1);
         let o1 = g.step(t, 0.1, &m).clone();
         let o2 = g2.step(t, 0.1, &m).clone();
         assert_eq!(o1, o2);
@@ -358,14 +368,7 @@ fn igrf_on_the_iers_earth_round_trips_and_restores() {
     let params = GncParams { field_model: GncField::Igrf, earth_orientation: EarthModel::Iers, ..Default::default() };
     let mut g = Gnc::new(params.clone()).unwrap();
     assert!(g.bdot_gain_nms() > 0.0);
-    let w = Vector3::new(0.01, -0.02, 0.015);
-    let mut t = 0.0;
-    g.initialize(0.0, &meas(&Matrix3::identity(), 0.0));
-    for _ in 0..50 {
-        let a = dcm_from_rotation_vector(&(w * (t + 0.1)));
-        g.step(t, 0.1, &meas(&a, t + 0.1));
-        t += 0.1;
-    }
+    let mut t = initialize_and_tumble(&mut g, 50);
     let mut g2: Gnc = postcard::from_bytes(&postcard::to_stdvec(&g).unwrap()).unwrap();
     assert_eq!(g2.check_restored(&params, t), Ok(()));
     for other in [
@@ -376,8 +379,7 @@ fn igrf_on_the_iers_earth_round_trips_and_restores() {
         assert!(g2.check_restored(&other, t).unwrap_err().contains("parameters or derived values differ"));
     }
     for _ in 0..50 {
-        let a = dcm_from_rotation_vector(&(w * (t + 0.1)));
-        let m = meas(&a, t + 0.1);
+        let m = tumble_meas(t + 0.1);
         assert_eq!(g.step(t, 0.1, &m).clone(), g2.step(t, 0.1, &m).clone());
         t += 0.1;
     }

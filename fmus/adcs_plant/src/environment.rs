@@ -146,11 +146,16 @@ impl EnvironmentModel {
     /// The environment at `t_s`, Kepler's equation warm-started from `near` (same result to
     /// rounding; one Newton step instead of two or three within a 0.1 s step).
     pub fn at_near(&mut self, t_s: f64, near: &Environment) -> Environment {
-        let orbit = match self.propagated(t_s) {
+        let orbit = self.orbit_near(t_s, near);
+        self.complete(t_s, orbit)
+    }
+
+    /// The orbit state at `t_s`: the J2 or SGP4 propagation, or Kepler warm-started from `near`.
+    fn orbit_near(&mut self, t_s: f64, near: &Environment) -> OrbitState {
+        match self.propagated(t_s) {
             Some(o) => o,
             None => self.orbit.state_near(t_s, &near.orbit, near.t_s),
-        };
-        self.complete(t_s, orbit)
+        }
     }
 
     /// The environment at the two new RK4 stage times of an internal step from `start`: its
@@ -168,10 +173,7 @@ impl EnvironmentModel {
             let end = self.at_near(t_end_s, start);
             return (mid, end);
         }
-        let mid_orbit = match self.propagated(t_mid_s) {
-            Some(o) => o,
-            None => self.orbit.state_near(t_mid_s, &start.orbit, start.t_s),
-        };
+        let mid_orbit = self.orbit_near(t_mid_s, start);
         let end = self.at_near(t_end_s, start);
         let mid = Self::with_field(t_mid_s, mid_orbit, 0.5 * (start.b_n_t + end.b_n_t));
         (mid, end)

@@ -556,6 +556,16 @@ impl StarTracker {
         }
     }
 
+    /// Output slot `slot`: the measured direction `s_s` (tracker axes) in body axes, and the
+    /// star's catalogue direction, number and magnitude.
+    #[inline]
+    fn put_star(&mut self, slot: usize, star: &Star, s_s: &Vector3<f64>) {
+        self.out.s_b[slot] = self.to_body(s_s);
+        self.out.v_n[slot] = star.v_n;
+        self.out.id[slot] = star.id;
+        self.out.vmag[slot] = star.vmag;
+    }
+
     /// The seed's ideal tracker (`st_ideal` = true): the 4 brightest in the FOV, isotropic noise.
     fn measure_ideal(&mut self, a_bn: &Matrix3<f64>, catalogue: &Catalogue, selection: Selection) {
         let p = &self.params;
@@ -582,10 +592,7 @@ impl StarTracker {
             let star = &catalogue.stars()[k];
             let s_s = a_sn * star.v_n;
             let s_s = perturb_direction(&s_s, sigma, w[2 * slot], w[2 * slot + 1]);
-            self.out.s_b[slot] = self.to_body(&s_s);
-            self.out.v_n[slot] = star.v_n;
-            self.out.id[slot] = star.id;
-            self.out.vmag[slot] = star.vmag;
+            self.put_star(slot, star, &s_s);
         }
     }
 
@@ -726,10 +733,7 @@ impl StarTracker {
             let s_s = a_sn * u_n;
             let smear = omega_s.cross(&s_s);
             let s_s = perturb_smeared(&s_s, &smear, sigma, t_exp, psf, w[2 * slot], w[2 * slot + 1]);
-            self.out.s_b[slot] = self.to_body(&s_s);
-            self.out.v_n[slot] = star.v_n;
-            self.out.id[slot] = star.id;
-            self.out.vmag[slot] = star.vmag;
+            self.put_star(slot, star, &s_s);
         }
     }
 
